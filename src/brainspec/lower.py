@@ -38,6 +38,7 @@ import sympy
 from sympy.core.function import AppliedUndef
 
 from brainspec.symbolic.model import TIME, ParsedDynamics
+from brainspec.symbolic.modes import mode_expressions
 from brainspec.symbolic.parse import called_functions, free_names
 
 __all__ = ["SMALL_FUNCTION_OPS", "Program", "lower"]
@@ -219,7 +220,7 @@ def lower(spec, noise_expression: str | None = None) -> Program:
     integration = getattr(spec, "integration", None)
     if noise_expression is None and integration is not None and integration.noise is not None:
         noise_expression = integration.noise.expression
-    parsed: ParsedDynamics = dynamics.parsed()
+    parsed: ParsedDynamics = dynamics.scalar_form()
     funcs = parsed.functions
     # small leaf functions (a sigmoid) are inlined: a call costs more than their arithmetic
     small = {
@@ -283,4 +284,5 @@ def _noise_expressions(dynamics, text: str) -> list[sympy.Expr]:
         functions={k: len(a) for k, (a, _) in parsed.functions.items()},
         where="integration.noise.expression",
     )
-    return [expr for _ in parsed.states]
+    per_mode = mode_expressions(dynamics, expr, "integration.noise.expression")
+    return [e for _ in parsed.states for e in per_mode]

@@ -29,6 +29,7 @@ import sympy
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.symbolic.model import TIME
+from brainspec.symbolic.modes import element
 from brainspec.symbolic.parse import free_names, parse_expression
 
 __all__ = ["CouplingProgram", "StimulusTerm", "lower_coupling", "lower_stimuli"]
@@ -91,15 +92,17 @@ class StimulusTerm:
     target: int
 
 
-def _input_index(program, name: str, where: str) -> int:
-    inputs = list(program.coupling_inputs)
-    if name not in inputs:
+def _input_indices(program, name: str, where: str) -> list[int]:
+    """The program's coupling inputs that are ``name`` (one per mode in a model with modes)."""
+    found = [k for k, s in enumerate(program.coupling_inputs) if element(s)[0] == name]
+    if not found:
+        inputs = list(dict.fromkeys(element(s)[0] for s in program.coupling_inputs))
         raise SpecError(
             f"{where}: '{name}' is not a coupling input of the model{did_you_mean(name, inputs)}",
             hint="declare it under coupling_inputs, or target one of: "
             + (", ".join(inputs) or "-"),
         )
-    return inputs.index(name)
+    return found
 
 
 def lower_coupling(experiment, program=None) -> CouplingProgram | None:
@@ -118,14 +121,18 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
 
         program = program_of(experiment)
     d = experiment.dynamics
-    states = list(program.states)
+    # a model with modes couples mode by mode: mode m of each term feeds mode m of its input
+    modes = d.number_of_modes
+    states = list(d.state_variables)
+    index = {s: k for k, s in enumerate(program.states)}
+
+    def at(state: str, mode: int) -> int:
+        return index[state if modes == 1 else f"{state}[{mode}]"]
+
     params = list(coupling.parameters)
     generic = {"x_i", "x_j"}  # they win over a state named x: for one variable they agree
     sided = {
-        f"{s}_{side}": (k, side)
-        for k, s in enumerate(states)
-        for side in "ij"
-        if f"{s}_{side}" not in generic
+        f"{s}_{side}": (s, side) for s in states for side in "ij" if f"{s}_{side}" not in generic
     }
     pre = parse_expression(
         coupling.pre_expression,
@@ -140,29 +147,32 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
         )
     if used & set(sided):
         pre_args = tuple(sorted(used & set(sided), key=list(sided).index))
-        terms = (tuple(sided[a] for a in pre_args),)
+        per_term = [[sided[a] for a in pre_args]]
     else:
-        cvars = [k for k, s in enumerate(states) if d.state_variables[s].coupling_variable]
+        cvars = [s for s in states if d.state_variables[s].coupling_variable]
         if not cvars:
             raise SpecError(
                 f"Dynamics '{d.name}' has no coupling variable",
                 hint="flag the state(s) sent along the edges with coupling_variable: true",
             )
         pre_args = ("x_i", "x_j")
-        terms = tuple(((k, "i"), (k, "j")) for k in cvars)
+        per_term = [[(s, "i"), (s, "j")] for s in cvars]
+    terms = tuple(
+        tuple((at(s, m), side) for s, side in term) for term in per_term for m in range(modes)
+    )
     known_post = set(params) | {"gx"} | ({NODES} if NODES not in params else set())
     post = parse_expression(
         coupling.post_expression, known=known_post, where="coupling.post_expression"
     )
-    inputs = list(program.coupling_inputs)
-    names = coupling.targets or inputs[: len(terms)]
-    if len(names) != len(terms):
+    inputs = list(d.coupling_inputs)
+    names = coupling.targets or inputs[: len(per_term)]
+    if len(names) != len(per_term):
         raise SpecError(
-            f"the coupling gives {len(terms)} term(s) but {len(names)} target(s) "
+            f"the coupling gives {len(per_term)} term(s) but {len(names)} target(s) "
             f"({', '.join(names) or 'no coupling inputs'})",
             hint="give coupling.targets, one coupling input per coupling variable",
         )
-    targets = tuple(_input_index(program, n, "coupling.targets") for n in names)
+    targets = tuple(k for n in names for k in _input_indices(program, n, "coupling.targets"))
     return CouplingProgram(
         name=coupling.name or "coupling",
         pre=pre,
@@ -180,9 +190,8 @@ def lower_stimuli(experiment, program) -> tuple[StimulusTerm, ...]:
     for name, stim in experiment.stimuli.items():
         where = f"stimulus '{name}'"
         expr = parse_expression(stim.expression, known=set(stim.parameters) | {TIME}, where=where)
-        out.append(
-            StimulusTerm(
-                name, expr, tuple(stim.parameters), _input_index(program, stim.target, where)
-            )
-        )
+        out += [  # a model with modes: the stimulus reaches every mode of its target
+            StimulusTerm(name, expr, tuple(stim.parameters), k)
+            for k in _input_indices(program, stim.target, where)
+        ]
     return tuple(out)

@@ -28,6 +28,7 @@ import xarray as xr
 
 from brainspec._version import __version__
 from brainspec.errors import SpecError
+from brainspec.symbolic.modes import element
 
 __all__ = [
     "ExperimentResult",
@@ -44,6 +45,31 @@ def spec_hash(experiment) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _label_states(experiment, plan, values: np.ndarray, leading: list[str]):
+    """Dims and coordinates of ``values`` ``(*leading, n_states, n_nodes)``: the states become
+    ``variable`` (and ``mode`` for a model with modes, last), a single node loses its dim.
+
+    Returns ``(values, dims, coords, variable names)``.
+    """
+    states = list(plan.kernel.program.states)
+    modes = experiment.dynamics.number_of_modes
+    dims = [*leading, "variable", "node"]
+    coords: dict[str, Any] = {}
+    if modes > 1:  # the scalar form is mode-major: xi[0], xi[1], ..., eta[0], ...
+        states = list(dict.fromkeys(element(s)[0] for s in states))
+        *lead, _, n_nodes = values.shape
+        values = values.reshape(*lead, len(states), modes, n_nodes).swapaxes(-1, -2)
+        dims.append("mode")
+        coords["mode"] = list(range(modes))
+    coords["variable"] = states
+    if values.shape[len(leading) + 1] == 1:
+        values = values.take(0, axis=len(leading) + 1)
+        dims.remove("node")
+    else:
+        coords["node"] = [n.label or str(n.id) for n in experiment.network.nodes]
+    return values, tuple(dims), coords, states
+
+
 @dataclass
 class IntegrationResult:
     """The main time integration: ``.data`` (DataArray) and ``.plot()``."""
@@ -54,17 +80,11 @@ class IntegrationResult:
     def from_trace(cls, experiment, plan, trace: np.ndarray, *, backend: str) -> IntegrationResult:
         """Label a backend's ``(n_records, n_states, n_nodes, 1)`` trace."""
         d = experiment.dynamics
-        states = list(plan.kernel.program.states)
         time = xr.IndexVariable(
             "time", plan.times(), attrs={"units": experiment.integration.time_scale}
         )
-        values = trace[..., 0]
-        dims: tuple[str, ...] = ("time", "variable", "node")
-        coords: dict[str, Any] = {"time": time, "variable": states}
-        if values.shape[2] == 1:
-            values, dims = values[:, :, 0], dims[:2]
-        else:
-            coords["node"] = [n.label or str(n.id) for n in experiment.network.nodes]
+        values, dims, coords, states = _label_states(experiment, plan, trace[..., 0], ["time"])
+        coords["time"] = time
         noise = experiment.integration.noise
         attrs = {
             "brainspec_version": __version__,
@@ -110,7 +130,6 @@ class ExplorationResult:
         from brainspec.simulate import make_plan
 
         plan = make_plan(experiment, batch=1)
-        states = list(plan.kernel.program.states)
         data = data.reshape(*members.shape, *data.shape[1:])
         coords: dict[str, Any] = {}
         for dim, values in members.coords.items():
@@ -123,13 +142,9 @@ class ExplorationResult:
             inner_coord = xr.IndexVariable(
                 "time", times, attrs={"units": experiment.integration.time_scale}
             )
-        dims = [*members.dims, inner, "variable", "node"]
+        data, dims, labels, states = _label_states(experiment, plan, data, [*members.dims, inner])
+        coords |= labels
         coords[inner] = inner_coord
-        coords["variable"] = states
-        if data.shape[-1] == 1:
-            data, dims = data[..., 0], dims[:-1]
-        else:
-            coords["node"] = [n.label or str(n.id) for n in experiment.network.nodes]
         d = experiment.dynamics
         attrs = {
             "brainspec_version": __version__,

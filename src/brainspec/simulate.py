@@ -35,6 +35,7 @@ from brainspec.errors import SimulationError, SpecError, did_you_mean
 from brainspec.integrators.plan import NetworkArrays, RunPlan
 from brainspec.lower import Program, lower
 from brainspec.lower_network import lower_coupling, lower_stimuli
+from brainspec.symbolic.modes import element, element_value, parameter_shape
 
 __all__ = [
     "check_finite",
@@ -65,6 +66,9 @@ def _structure(dynamics) -> dict:
                 name: {k: v for k, v in entry.items() if k in _STRUCTURE_FIELDS}
                 for name, entry in entries.items()
             }
+    modes = dynamics.number_of_modes
+    for name, p in dynamics.parameters.items():  # scalar, per mode or matrix: other programs
+        data["parameters"][name]["shape"] = parameter_shape(p.value, modes)
     return data
 
 
@@ -156,25 +160,28 @@ def make_plan(
         overrides[name] = values
 
     if initial_states is None:
-        x0 = np.array([d.state_variables[s].initial_value for s in states], dtype=float)
+        x0 = np.array([d.state_variables[element(s)[0]].initial_value for s in states])
         x0 = np.broadcast_to(x0[:, None, None], (len(states), n_nodes, batch)).copy()
     else:
         x0 = np.broadcast_to(initial_states.T[:, None, :], (len(states), n_nodes, batch)).copy()
 
     params = np.empty((len(prog.parameters), n_nodes, batch))
     for i, name in enumerate(prog.model_parameters):
+        base, index = element(name)
         if name in overrides:
             params[i] = overrides[name][None, :]
         else:
-            params[i] = _values(f"parameter '{name}'", d.parameters[name].value, n_nodes)[:, None]
+            value = element_value(d.parameters[base].value, index)
+            params[i] = _values(f"parameter '{name}'", value, n_nodes)[:, None]
     _derived_parameters(prog, params)
 
     method = "map" if d.is_discrete else integ.method
     sigma, noise_states, kind, seed = _noise(experiment, prog, (n_nodes, batch))
+    domains = [d.state_variables[element(s)[0]].domain for s in states]
     clamp = tuple(
-        (i, float(sv.domain.lo), float(sv.domain.hi))
-        for i, sv in enumerate(d.state_variables.values())
-        if sv.domain is not None and sv.domain.enforce == "clamp"
+        (i, float(domain.lo), float(domain.hi))
+        for i, domain in enumerate(domains)
+        if domain is not None and domain.enforce == "clamp"
     )
     dt = integ.step_size
     coupling = lower_coupling(experiment, prog)
@@ -208,7 +215,8 @@ def make_plan(
 def sweepable_parameters(experiment) -> list[str]:
     """Names a batch may vary: model parameters, ``network.conduction_speed`` (with lengths),
     ``coupling.<p>`` and ``stimulus.<name>.<p>``."""
-    names = list(experiment.dynamics.parameters)
+    d = experiment.dynamics
+    names = [n for n, p in d.parameters.items() if not parameter_shape(p.value, d.number_of_modes)]
     if experiment.network.lengths is not None:
         names.append("network.conduction_speed")
     if experiment.coupling is not None:
@@ -244,13 +252,15 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
     cparams = (
         values(experiment.coupling.parameters, "coupling.") if coupling else np.zeros((0, batch))
     )
-    stim_params, stim_weights = [], np.zeros((len(experiment.stimuli), n))
+    modes = experiment.dynamics.number_of_modes  # one stimulus term per mode (lower_stimuli)
+    stim_params, stim_weights = [], np.zeros((len(experiment.stimuli) * modes, n))
     for k, (key, stim) in enumerate(experiment.stimuli.items()):
-        stim_params.append(values(stim.parameters, f"stimulus.{key}."))
+        stim_params += [values(stim.parameters, f"stimulus.{key}.")] * modes
         nodes = stim.nodes if stim.nodes is not None else list(range(n))
         if any(i >= n for i in nodes):
             raise SpecError(f"stimulus '{key}': node index out of range (n = {n})")
-        stim_weights[k, nodes] = stim.weights if stim.weights is not None else 1.0
+        weight = stim.weights if stim.weights is not None else 1.0
+        stim_weights[k * modes : (k + 1) * modes, nodes] = weight
     return NetworkArrays(
         n_nodes=n,
         targets=targets.astype(np.int64),
@@ -297,7 +307,8 @@ def _noise(experiment, prog: Program, shape):
     noise = experiment.integration.noise
     if noise is None:
         return None, (), "none", None
-    states = list(prog.states)
+    states = list(experiment.dynamics.state_variables)
+    base_of = [element(s)[0] for s in prog.states]  # a state's modes share its noise
     targets = noise.targets
     if isinstance(noise.intensity, dict):
         intensity = dict(noise.intensity)
@@ -316,12 +327,12 @@ def _noise(experiment, prog: Program, shape):
         for s in targets
         if s in intensity
     }
-    noisy = tuple(i for i, s in enumerate(states) if s in per_node and per_node[s].any())
+    noisy = tuple(i for i, s in enumerate(base_of) if s in per_node and per_node[s].any())
     if not noisy:
         return None, (), "none", None
     sigma = np.empty((len(noisy), *shape))
     for row, i in enumerate(noisy):
-        sigma[row] = per_node[states[i]][:, None]
+        sigma[row] = per_node[base_of[i]][:, None]
     seed = noise_seed(experiment)
     kind = "multiplicative" if noise.expression else "additive"
     return sigma, noisy, kind, seed

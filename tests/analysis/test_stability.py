@@ -59,19 +59,14 @@ def test_classify_matches_the_trace_determinant_plane():
             assert got == ("stable node" if tr < 0 else "unstable node")
 
 
-def _bracketed(root, xs, ys, f):
-    """Whether some grid cell holding ``root`` has both signs of each component on its corners."""
-    i = np.searchsorted(xs, root[0]) - 1
-    j = np.searchsorted(ys, root[1]) - 1
-    for a in {max(i, 0), min(max(i + 1, 0), len(xs) - 2), max(i - 1, 0)}:
-        for b in {max(j, 0), min(max(j + 1, 0), len(ys) - 2), max(j - 1, 0)}:
-            if not (xs[a] <= root[0] <= xs[a + 1] and ys[b] <= root[1] <= ys[b + 1]):
-                continue
+def _bracketing_cells(xs, ys, f):
+    """The grid cells with both signs of each component of ``f`` on their corners (each holds
+    at least one root; a cell holding several may lead to any of them)."""
+    for a in range(len(xs) - 1):
+        for b in range(len(ys) - 1):
             X, Y = np.meshgrid(xs[a : a + 2], ys[b : b + 2])
-            F = f(X, Y)
-            if all(F_k.min() <= 0 <= F_k.max() for F_k in F):
-                return True
-    return False
+            if all(F_k.min() <= 0 <= F_k.max() for F_k in f(X, Y)):
+                yield (xs[a], xs[a + 1]), (ys[b], ys[b + 1])
 
 
 @settings(max_examples=25, deadline=None)
@@ -100,9 +95,12 @@ def test_cosine_roots_none_missed_none_twice(c, half_width, grid_n):
     else:
         xs, ys = np.linspace(-half_width, half_width, grid_n), np.linspace(-1, 1, grid_n)
         field = lambda X, Y: (np.cos(X) - Y, Y - c)  # noqa: E731
-        for r in roots:
-            if _bracketed((r, c), xs, ys, field):
-                assert min(abs(x - r) for x in got) < 1e-9, f"missed the bracketed root {r}"
+        for (x0, x1), (y0, y1) in _bracketing_cells(xs, ys, field):
+            inside = [r for r in roots if x0 <= r <= x1 and y0 <= c <= y1]
+            if inside:
+                assert any(min(abs(x - r) for x in got) < 1e-9 for r in inside), (
+                    f"no root found in the bracketing cell x in [{x0}, {x1}]"
+                )
     # at x = a + 2 pi k, -sin x < 0: a saddle; at -a + 2 pi k: an unstable node
     for p in points:
         s = math.sin(p.state["x"])

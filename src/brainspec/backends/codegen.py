@@ -74,7 +74,13 @@ _RESERVED = frozenset(
 
 
 def _safe(name: str) -> str:
-    """A user name as a code identifier that cannot clash with the namespace or our locals."""
+    """A user name as a code identifier that cannot clash with the namespace or our locals.
+
+    Elements of per-mode quantities (``xi[0]``, ``A[0,1]``) become ``_v_xi__0``, ``_v_A__0_1``.
+    """
+    if "[" in name:
+        base, index = name[:-1].split("[")
+        return f"_v_{base}__{index.replace(',', '_')}"
     if (
         name in NAMESPACE_NAMES
         or name in _RESERVED

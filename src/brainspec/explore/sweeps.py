@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.symbolic.modes import element, per_mode
 
 __all__ = ["RESERVED_DIMS", "Members", "members_of"]
 
@@ -74,11 +75,13 @@ class Members:
         swept = [t for t in self.values if self.kinds[t] == "state_variable"]
         if not swept:
             return None
-        names = list(dynamics.state_variables)
-        base = np.array([dynamics.state_variables[s].initial_value for s in names], dtype=float)
+        names = per_mode(dynamics.state_variables, dynamics.number_of_modes)
+        bases = [element(s)[0] for s in names]
+        base = np.array([dynamics.state_variables[s].initial_value for s in bases], dtype=float)
         out = np.tile(base, (len(np.arange(self.size)[index]), 1))
-        for target in swept:
-            out[:, names.index(target)] = self.values[target][index]
+        for target in swept:  # every mode of the state starts from the swept value
+            columns = [k for k, s in enumerate(bases) if s == target]
+            out[:, columns] = self.values[target][index][:, None]
         return out
 
 

@@ -169,6 +169,14 @@ class Dynamics(SpecModel):
 
         return parse_dynamics(self)
 
+    def scalar_form(self) -> ParsedDynamics:
+        """:meth:`parsed` with the modes written out (``xi[0]``, ``xi[1]``, ...; see
+        :mod:`brainspec.symbolic.modes`): what the lowering compiles. The same as :meth:`parsed`
+        for a model with one mode."""
+        from brainspec.symbolic.model import parse_scalar
+
+        return parse_scalar(self)
+
     def validate(self) -> Dynamics:
         """Check the whole model; raise :class:`brainspec.SpecError` naming the first problems.
 
@@ -188,7 +196,7 @@ class Dynamics(SpecModel):
             -(k/mass)*x
                 ^^^^
         """
-        self.parsed()
+        self.scalar_form()
         return self
 
     def check_units(self) -> list[str]:

@@ -137,7 +137,7 @@ class Parameter(SpecModel):
 
     name: str | None = None
     label: str | None = None
-    value: FiniteFloat | list[FiniteFloat]
+    value: FiniteFloat | list[FiniteFloat] | list[list[FiniteFloat]]
     default: FiniteFloat | None = None
     description: str | None = None
     unit: str | None = None

@@ -26,12 +26,13 @@ from typing import TYPE_CHECKING
 import sympy
 
 from brainspec.errors import SpecError
+from brainspec.symbolic.modes import MODE_FUNCTIONS
 from brainspec.symbolic.parse import called_functions, free_names, parse_expression
 
 if TYPE_CHECKING:
     from brainspec.schema.dynamics import Dynamics
 
-__all__ = ["TIME", "ParsedDynamics", "check_units", "parse_dynamics"]
+__all__ = ["TIME", "ParsedDynamics", "check_units", "parse_dynamics", "parse_scalar"]
 
 #: the name of time in equations of non-autonomous models
 TIME = "t"
@@ -83,6 +84,20 @@ def parse_dynamics(dynamics: Dynamics) -> ParsedDynamics:
     return _parse_cached(text)
 
 
+def parse_scalar(dynamics: Dynamics) -> ParsedDynamics:
+    """:func:`parse_dynamics` with the modes written out (cached; see
+    :func:`brainspec.symbolic.modes.expand_modes`)."""
+    return _scalar_cached(json.dumps(dynamics.to_data()))
+
+
+@lru_cache(maxsize=256)
+def _scalar_cached(text: str) -> ParsedDynamics:
+    from brainspec.schema.dynamics import Dynamics
+    from brainspec.symbolic.modes import expand_modes
+
+    return expand_modes(_parse_cached(text), Dynamics.model_validate(json.loads(text)))
+
+
 @lru_cache(maxsize=256)
 def _parse_cached(text: str) -> ParsedDynamics:
     from brainspec.schema.dynamics import Dynamics
@@ -101,7 +116,7 @@ class _Parser:
     def run(self) -> ParsedDynamics:
         d = self.d
         self._check_names()
-        arity = {name: len(fn.arguments) for name, fn in d.functions.items()}
+        arity = MODE_FUNCTIONS | {name: len(fn.arguments) for name, fn in d.functions.items()}
         params = set(d.parameters) | set(d.derived_parameters)
 
         def parse(where: str, eq, known: set[str]) -> sympy.Expr:
@@ -195,6 +210,10 @@ class _Parser:
                     )
                 if name == TIME:
                     raise self.error(f"{kind} '{name}'", "'t' is reserved for time", "rename it")
+                if name in MODE_FUNCTIONS:
+                    raise self.error(
+                        f"{kind} '{name}'", "the name is reserved for a mode function", "rename it"
+                    )
                 if name in seen:
                     raise self.error(
                         f"{kind} '{name}'",
@@ -259,7 +278,7 @@ def check_units(dynamics: Dynamics) -> list[str]:
 
         return of
 
-    fdims: dict = {}
+    fdims: dict = {"dot": lambda ds: _product(ds), "mode_sum": lambda ds: ds[0]}
     fdims.update({name: function_dims(name) for name in parsed.functions})
     for kind, exprs, entries in (
         ("derived parameter", parsed.derived_parameters, d.derived_parameters),
@@ -290,6 +309,13 @@ def check_units(dynamics: Dynamics) -> list[str]:
         if problem:
             problems.append(problem)
     return problems
+
+
+def _product(dims: list):
+    """The dimension of a product (None when a factor's is unknown)."""
+    if any(d is None for d in dims):
+        return None
+    return dims[0] * dims[1]
 
 
 def _dimension(U, expr, dims, fdims):

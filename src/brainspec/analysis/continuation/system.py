@@ -33,6 +33,7 @@ import numpy as np
 import sympy
 
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.symbolic.modes import element, element_value
 
 __all__ = ["Compiled", "System", "build_system"]
 
@@ -190,7 +191,8 @@ class System:
 def _node_values(dynamics, names, n_nodes) -> np.ndarray:
     out = np.empty((len(names), n_nodes))
     for i, name in enumerate(names):
-        value = np.asarray(dynamics.parameters[name].value, dtype=float)
+        base, index = element(name)
+        value = np.asarray(element_value(dynamics.parameters[base].value, index), dtype=float)
         if value.ndim and value.shape != (n_nodes,):
             raise SpecError(
                 f"parameter '{name}' has {value.size} values but the network has {n_nodes} nodes"
@@ -251,7 +253,9 @@ def build_system(experiment, spec) -> System:
     )
     x0 = np.array(
         [
-            np.broadcast_to(np.asarray(dynamics.state_variables[s].initial_value, float), n_nodes)
+            np.broadcast_to(
+                np.asarray(dynamics.state_variables[element(s)[0]].initial_value, float), n_nodes
+            )
             for s in prog.states
         ]
     ).reshape(-1)
