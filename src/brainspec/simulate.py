@@ -35,7 +35,7 @@ from brainspec.errors import SimulationError, SpecError, did_you_mean
 from brainspec.integrators.plan import NetworkArrays, RunPlan
 from brainspec.lower import Program, lower
 from brainspec.lower_network import lower_coupling, lower_stimuli
-from brainspec.symbolic.modes import element, element_value, parameter_shape
+from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
 
 __all__ = [
     "check_finite",
@@ -160,24 +160,23 @@ def make_plan(
         overrides[name] = values
 
     if initial_states is None:
-        x0 = np.array([d.state_variables[element(s)[0]].initial_value for s in states])
+        x0 = np.array([state_entry(d, s).initial_value for s in states], dtype=float)
         x0 = np.broadcast_to(x0[:, None, None], (len(states), n_nodes, batch)).copy()
     else:
         x0 = np.broadcast_to(initial_states.T[:, None, :], (len(states), n_nodes, batch)).copy()
 
     params = np.empty((len(prog.parameters), n_nodes, batch))
     for i, name in enumerate(prog.model_parameters):
-        base, index = element(name)
         if name in overrides:
             params[i] = overrides[name][None, :]
         else:
-            value = element_value(d.parameters[base].value, index)
+            value = parameter_value(d, name)
             params[i] = _values(f"parameter '{name}'", value, n_nodes)[:, None]
     _derived_parameters(prog, params)
 
     method = "map" if d.is_discrete else integ.method
     sigma, noise_states, kind, seed = _noise(experiment, prog, (n_nodes, batch))
-    domains = [d.state_variables[element(s)[0]].domain for s in states]
+    domains = [state_entry(d, s).domain for s in states]
     clamp = tuple(
         (i, float(domain.lo), float(domain.hi))
         for i, domain in enumerate(domains)

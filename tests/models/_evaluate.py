@@ -8,6 +8,7 @@ from brainspec.backends.codegen import KernelSpec, kernel_source
 from brainspec.backends.numpy import namespace
 from brainspec.lower import lower
 from brainspec.simulate import _derived_parameters
+from brainspec.symbolic.modes import parameter_value
 
 
 class VectorField:
@@ -30,7 +31,7 @@ class VectorField:
         prog = self.program
         params = np.empty((len(prog.parameters), n))
         for i, name in enumerate(prog.model_parameters):
-            value = self.overrides.get(name, self.dynamics.parameters[name].value)
+            value = self.overrides.get(name, parameter_value(self.dynamics, name))
             params[i] = np.broadcast_to(np.asarray(value, dtype=float), (n,))
         _derived_parameters(prog, params)
         return params
@@ -61,9 +62,10 @@ class VectorField:
 
 
 def random_states(dynamics, n: int, rng: np.random.Generator) -> np.ndarray:
-    """``(n_states, n)`` points drawn uniformly in each state variable's domain."""
+    """``(n_states, n)`` points drawn uniformly in each state variable's domain (one row per
+    state of the scalar form: every mode of a state drawn independently)."""
     rows = []
     for sv in dynamics.state_variables.values():
         lo, hi = (sv.domain.lo, sv.domain.hi) if sv.domain is not None else (-1.0, 1.0)
-        rows.append(rng.uniform(lo, hi, n))
+        rows += [rng.uniform(lo, hi, n) for _ in range(dynamics.number_of_modes)]
     return np.array(rows)

@@ -27,8 +27,8 @@ RTOL = 1e-10
 MODEL_RTOL = {"ZerlautAdaptationSecondOrder": 1e-6}
 N_POINTS = 300
 
-#: our coupling inputs -> TVB's coupling row (an int) or its local_coupling ("local");
-#: "modes" gives the number of TVB modes our per-mode state variables spell out.
+#: our coupling inputs -> TVB's coupling row (an int) or its local_coupling ("local"); in models
+#: with modes our inputs have one value per mode, like TVB's coupling rows.
 TVB = {
     "Epileptor": {"inputs": {"c_pop1": 0, "c_pop2": 1, "local_coupling": "local"}},
     "Epileptor2D": {"inputs": {"c_pop": 0, "local_coupling": "local"}},
@@ -45,8 +45,8 @@ TVB = {
     "Generic2dOscillator": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
     "Kuramoto": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
     "SupHopf": {"inputs": {"c_x": 0, "c_y": 1, "local_coupling": "local"}},
-    "ReducedSetFitzHughNagumo": {"inputs": {"c_glob": "mode_sum0", "local_coupling": "local"}},
-    "ReducedSetHindmarshRose": {"inputs": {"c_glob": "mode_sum0", "local_coupling": "local"}},
+    "ReducedSetFitzHughNagumo": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
+    "ReducedSetHindmarshRose": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
     "WilsonCowan": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
     "ReducedWongWang": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
     "ReducedWongWangExcInh": {"inputs": {"c_glob": 0, "local_coupling": "local"}},
@@ -73,7 +73,7 @@ def _tvb_model(name: str, d: Dynamics):
         base = pname.rstrip("0123456789")
         if base in ARRAY_PARAMETERS and not hasattr(model, pname):
             continue
-        if not hasattr(model, pname):
+        if getattr(model, pname, None) is None:  # absent, or derived by TVB (e.g. Aik)
             continue
         current = np.asarray(getattr(model, pname))
         value = np.atleast_1d(np.asarray(p.value, dtype=float))
@@ -96,7 +96,8 @@ def _modes(model) -> int:
 
 
 def _to_tvb(states: np.ndarray, n_sv: int, modes: int) -> np.ndarray:
-    """Our states (per-mode variables spelled out, mode fastest) as TVB's (sv, node, mode)."""
+    """Our scalar-form states (xi[0], xi[1], ..., eta[0], ...: mode fastest) as TVB's
+    (sv, node, mode)."""
     n = states.shape[1]
     return states.reshape(n_sv, modes, n).transpose(0, 2, 1).copy()
 
@@ -109,15 +110,12 @@ def _from_tvb(deriv: np.ndarray) -> np.ndarray:
 def _check_names(d: Dynamics, model) -> None:
     tvb_names = list(model.state_variables)
     modes = _modes(model)
-    ours = list(d.state_variables)
-    if modes == 1:
-        assert ours == tvb_names
-    else:
-        assert ours == [f"{s}_{m}" for s in tvb_names for m in range(modes)]
+    assert list(d.state_variables) == tvb_names
+    assert d.number_of_modes == modes
     for pname in d.parameters:
         if pname.rstrip("0123456789") in ARRAY_PARAMETERS:
             continue
-        if not hasattr(model, pname):
+        if getattr(type(model)(), pname, None) is None:
             continue
         default = np.asarray(getattr(type(model)(), pname), dtype=float).ravel()
         if default.size == 1:
@@ -140,12 +138,9 @@ def _compare(name: str, coupled: bool, seed: int) -> float:
         coupling = rng.normal(0.0, 0.3, (n_cvar, N_POINTS, modes))
         local = 0.37
         for ours, theirs in TVB[name]["inputs"].items():
-            if theirs == "local":
-                inputs[ours] = local
-            elif theirs == "mode_sum0":
-                inputs[ours] = coupling[0].sum(axis=1)
-            else:
-                inputs[ours] = coupling[theirs][:, 0]
+            for m in range(modes):
+                key = ours if modes == 1 else f"{ours}[{m}]"
+                inputs[key] = local if theirs == "local" else coupling[theirs][:, m]
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
         theirs = model.dfun(_to_tvb(X, n_sv, modes), coupling, local_coupling=local)
@@ -153,7 +148,7 @@ def _compare(name: str, coupled: bool, seed: int) -> float:
     ours = VectorField(d)(X, inputs)
     assert ours.shape == theirs.shape
     worst = 0.0
-    for i, sv in enumerate(d.state_variables):
+    for i, sv in enumerate(VectorField(d).program.states):
         ok = np.isfinite(theirs[i])
         scale = float(np.max(np.abs(theirs[i][ok]), initial=0.0)) or 1.0
         assert np.array_equal(ok, np.isfinite(ours[i])), sv

@@ -39,6 +39,8 @@ __all__ = ["search", "unique"]
 FTOL = 1e-9
 #: at most this many bracketing cells are searched per level
 MAX_CELLS = 2000
+#: most points one refinement evaluates (cells x (sub + 1)**d); fewer splits beyond
+MAX_REFINE_POINTS = 2_000_000
 #: bracketing cells are split in SPLIT**d parts, LEVELS times
 SPLIT, LEVELS = 4, 3
 
@@ -102,6 +104,10 @@ def _refine(residual, c_lo: np.ndarray, size: np.ndarray, sub: int = 4) -> np.nd
     Returns the lower corners ``(K, d)`` of the parts that bracket a zero.
     """
     m, d = c_lo.shape
+    # in many dimensions sub**d parts do not fit in memory: split less, or not at all
+    sub = min(sub, int((MAX_REFINE_POINTS / max(m, 1)) ** (1.0 / d)) - 1)
+    if sub < 2:
+        return c_lo
     t = np.linspace(0.0, 1.0, sub + 1)
     offsets = np.stack(np.meshgrid(*([t] * d), indexing="ij")) * size.reshape(d, *([1] * d))
     Z = c_lo.T.reshape(d, m, *([1] * d)) + offsets[:, None]

@@ -29,6 +29,7 @@ import numpy as np
 import sympy
 
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.symbolic.modes import parameter_value, state_entry
 
 __all__ = ["Setting", "domain_box", "exact", "program", "setting"]
 
@@ -186,7 +187,7 @@ def setting(dynamics, free, fixed=None, *, need_time: bool = False) -> Setting:
         )
     values: dict[sympy.Symbol, sympy.Expr] = {}
     for name in prog.model_parameters:
-        raw = given[name] if name in given else dynamics.parameters[name].value
+        raw = given[name] if name in given else parameter_value(dynamics, name)
         values[sympy.Symbol(name)] = exact(_scalar("parameter", name, raw))
     for name, expr in prog.derived_parameters:
         values[sympy.Symbol(name)] = _rationalise(expr.xreplace(values))
@@ -194,7 +195,7 @@ def setting(dynamics, free, fixed=None, *, need_time: bool = False) -> Setting:
     for name in prog.states:
         if name in free:
             continue
-        raw = given.get(name, dynamics.state_variables[name].initial_value)
+        raw = given.get(name, state_entry(dynamics, name).initial_value)
         held[name] = _scalar("state", name, raw)
         values[sympy.Symbol(name)] = exact(held[name])
     for name in prog.coupling_inputs:
@@ -212,14 +213,14 @@ def domain_box(dynamics, names, domain=None, *, default: bool) -> dict[str, tupl
     """
     given = dict(domain or {})
     for name in given:
-        if name not in dynamics.state_variables:
+        if name not in program(dynamics).states:
             raise SpecError(
                 f"domain given for '{name}', which is not a state variable"
-                f"{did_you_mean(name, dynamics.state_variables)}"
+                f"{did_you_mean(name, program(dynamics).states)}"
             )
     box = {}
     for name in names:
-        rng = given.get(name, dynamics.state_variables[name].domain)
+        rng = given.get(name, state_entry(dynamics, name).domain)
         if rng is None:
             if not default:
                 raise SpecError(
@@ -229,7 +230,7 @@ def domain_box(dynamics, names, domain=None, *, default: bool) -> dict[str, tupl
                     "Range(lo=..., hi=...) (from brainspec.schema import Range), "
                     f"or pass domain={{'{name}': (lo, hi)}}",
                 )
-            x0 = float(dynamics.state_variables[name].initial_value)
+            x0 = float(state_entry(dynamics, name).initial_value)
             half = max(1.0, 2.0 * abs(x0))
             box[name] = (x0 - half, x0 + half)
             continue

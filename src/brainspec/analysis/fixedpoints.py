@@ -40,6 +40,7 @@ from brainspec.analysis._newton import search, unique
 from brainspec.analysis._system import domain_box, fixed_values, program, setting
 from brainspec.analysis.stability import FixedPoint, classify
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.symbolic.modes import state_entry
 
 __all__ = ["fixed_points", "jacobian"]
 
@@ -97,7 +98,7 @@ def jacobian(dynamics, at=None, **fixed):
     st = setting(dynamics, prog.states, held)
     z = np.array(
         [
-            float(point.get(s, fixed.get(s, dynamics.state_variables[s].initial_value)))
+            float(point.get(s, fixed.get(s, state_entry(dynamics, s).initial_value)))
             for s in prog.states
         ]
     )

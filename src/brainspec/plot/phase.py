@@ -33,7 +33,7 @@ from brainspec.plot.dynamics import (
     start_labels,
 )
 from brainspec.plot.style import styled
-from brainspec.symbolic.modes import element
+from brainspec.symbolic.modes import state_entry
 
 __all__ = ["MARKERS", "draw_fixed_points", "plot_phase", "plot_phaseplane", "plot_vectorfield"]
 
@@ -377,7 +377,7 @@ def plot_phaseplane(
         ax_.add_collection(coll)
     if show_fixed_points:
         free = {s: box[s] for s in (x, y)}
-        others_all = {s: held.get(s, dynamics.state_variables[element(s)[0]].initial_value)
+        others_all = {s: held.get(s, state_entry(dynamics, s).initial_value)
                       for s in states if s not in (x, y)}  # fmt: skip
         points = fixed_points(dynamics, domain=free, fixed={**others_all, **extra})
         draw_fixed_points(ax_, points, x, y)

@@ -28,7 +28,8 @@ def axis_label(name: str, unit: str | None) -> str:
 
 
 def plot_integration(result, *, variables=None, figsize=None, **line_kwargs):
-    """One panel per variable against time (every node as a line); returns the Figure."""
+    """One panel per variable against time (every node, and every mode, as a line; a legend
+    names the modes of a model with modes); returns the Figure."""
     import matplotlib.pyplot as plt
 
     data = result.data
@@ -46,7 +47,12 @@ def plot_integration(result, *, variables=None, figsize=None, **line_kwargs):
     for ax, name in zip(axes[:, 0], names, strict=True):
         series = data.sel(variable=name)
         values = series.values if series.ndim == 1 else series.values.reshape(series.shape[0], -1)
-        ax.plot(data.coords["time"].values, values, **({"lw": 1.2} | line_kwargs))
+        lines = ax.plot(data.coords["time"].values, values, **({"lw": 1.2} | line_kwargs))
         ax.set_ylabel(axis_label(str(name), units.get(str(name))))
+        if "mode" in series.dims and "node" not in series.dims:
+            for line, mode in zip(lines, series.coords["mode"].values, strict=True):
+                line.set_label(f"mode {mode}")
+    if "mode" in data.dims and "node" not in data.dims:
+        axes[0, 0].legend(fontsize="small", ncols=data.sizes["mode"], loc="best")
     axes[-1, 0].set_xlabel(f"time [{time_unit}]" if time_unit else "time")
     return fig

@@ -52,7 +52,9 @@ __all__ = [
     "expand_modes",
     "mode_expressions",
     "parameter_shape",
+    "parameter_value",
     "per_mode",
+    "state_entry",
 ]
 
 #: the functions that mix modes, name -> number of arguments
@@ -87,6 +89,17 @@ def element_value(value, index: tuple[int, ...]):
     for i in index:
         value = value[i]
     return value
+
+
+def parameter_value(dynamics: Dynamics, name: str):
+    """The value of parameter ``name`` of the scalar form (``g[1]``, ``A[0,1]`` or ``k``)."""
+    base, index = element(name)
+    return element_value(dynamics.parameters[base].value, index)
+
+
+def state_entry(dynamics: Dynamics, name: str):
+    """The :class:`~brainspec.schema.StateVariable` of a scalar-form state (``xi[2]`` -> xi)."""
+    return dynamics.state_variables[element(name)[0]]
 
 
 def parameter_shape(value, modes: int) -> int:

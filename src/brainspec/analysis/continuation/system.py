@@ -33,7 +33,7 @@ import numpy as np
 import sympy
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.symbolic.modes import element, element_value
+from brainspec.symbolic.modes import parameter_value, state_entry
 
 __all__ = ["Compiled", "System", "build_system"]
 
@@ -191,8 +191,7 @@ class System:
 def _node_values(dynamics, names, n_nodes) -> np.ndarray:
     out = np.empty((len(names), n_nodes))
     for i, name in enumerate(names):
-        base, index = element(name)
-        value = np.asarray(element_value(dynamics.parameters[base].value, index), dtype=float)
+        value = np.asarray(parameter_value(dynamics, name), dtype=float)
         if value.ndim and value.shape != (n_nodes,):
             raise SpecError(
                 f"parameter '{name}' has {value.size} values but the network has {n_nodes} nodes"
@@ -253,9 +252,7 @@ def build_system(experiment, spec) -> System:
     )
     x0 = np.array(
         [
-            np.broadcast_to(
-                np.asarray(dynamics.state_variables[element(s)[0]].initial_value, float), n_nodes
-            )
+            np.broadcast_to(np.asarray(state_entry(dynamics, s).initial_value, float), n_nodes)
             for s in prog.states
         ]
     ).reshape(-1)
