@@ -127,9 +127,9 @@ class ExplorationResult:
     @classmethod
     def assemble(cls, experiment, exploration, members, data, failures) -> ExplorationResult:
         """Label the members' kept data ``(n_members, rows, states, nodes)``."""
-        from brainspec.simulate import make_plan
+        from brainspec.simulate import plan_of
 
-        plan = make_plan(experiment, batch=1)
+        plan = plan_of(experiment, batch=1)
         data = data.reshape(*members.shape, *data.shape[1:])
         coords: dict[str, Any] = {}
         for dim, values in members.coords.items():

@@ -42,6 +42,7 @@ __all__ = [
     "make_plan",
     "network_arrays",
     "noise_seed",
+    "plan_of",
     "program_of",
     "run_experiment",
     "steps_of",
@@ -209,6 +210,16 @@ def make_plan(
         time_scale=integ.time_scale,
         network=network,
     )
+
+
+def plan_of(experiment, **options) -> RunPlan:
+    """:func:`make_plan`, or for an adaptive method its arrays and sampling grid
+    (:func:`~brainspec.integrators.adaptive.adaptive_plan`); the same ``options``."""
+    if experiment.integration.is_adaptive:
+        from brainspec.integrators.adaptive import adaptive_plan
+
+        return adaptive_plan(experiment, **options)
+    return make_plan(experiment, **options)
 
 
 def sweepable_parameters(experiment) -> list[str]:

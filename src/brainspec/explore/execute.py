@@ -87,9 +87,9 @@ def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) 
 def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkResult:
     """The members at ``index`` (ascending), all with the experiment's step, as one batch."""
     from brainspec.backends.registry import get_backend
-    from brainspec.simulate import make_plan
+    from brainspec.simulate import plan_of
 
-    plan = make_plan(
+    plan = plan_of(
         experiment,
         initial_states=members.initial_states(experiment.dynamics, index),
         parameter_values=members.parameter_values(index),
@@ -99,9 +99,17 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
     if plan.sigma is not None:
         plan.seed = seed
     plan.sink = sink = ChunkSink(exploration, plan)
+    solver_failures: dict[int, str] = {}
+    integ = experiment.integration
+    adaptive = integ.method.lower() if integ.is_adaptive else None
+    engine = get_backend(backend, plan=plan, adaptive=adaptive)  # a SpecError stops the sweep
     try:
-        engine = get_backend(backend, plan=plan)
-        if (
+        if adaptive:
+            from brainspec.integrators.adaptive import solve_members
+
+            trace, solver_failures = solve_members(plan, engine, integ.rel_tol, integ.abs_tol)
+            sink(0, trace)
+        elif (
             sink.streams_statistics_only
             and plan.network is None
             and hasattr(engine, "simulate_stats")
@@ -116,16 +124,15 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
         return _result(index, np.full((len(index), *shape), np.nan), failures)
     kept = sink.kept()
     states, times = plan.kernel.program.states, plan.times()
-    failures = []
-    for member, (row, state, node) in sorted(sink.first_bad.items()):
+    reasons = {
+        member: f"state variable '{states[state]}' became non-finite at t = {times[row]:g} "
+        f"(node {node})"
+        for member, (row, state, node) in sink.first_bad.items()
+    }
+    reasons |= solver_failures  # an adaptive solver's own words, where it gave up
+    for member in reasons:
         kept[member] = np.nan
-        failures.append(
-            {
-                "member": int(index[member]),
-                "reason": f"state variable '{states[state]}' became non-finite at "
-                f"t = {times[row]:g} (node {node})",
-            }
-        )
+    failures = [{"member": int(index[m]), "reason": reasons[m]} for m in sorted(reasons)]
     return _result(index, kept, failures)
 
 
@@ -238,9 +245,9 @@ def _run_on_cluster(client, experiment, name, todo, backend, seed, finished) -> 
         try:
             finished(future.result())
         except Exception as err:  # a lost worker fails its members only
-            from brainspec.simulate import make_plan
+            from brainspec.simulate import plan_of
 
-            shape = kept_shape(exploration, make_plan(experiment, batch=1))
+            shape = kept_shape(exploration, plan_of(experiment, batch=1))
             reason = f"task failed: {type(err).__name__}: {err}"
             finished(
                 ChunkResult(

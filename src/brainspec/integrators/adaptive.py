@@ -3,9 +3,10 @@
 The output has the same rows as a fixed-step run of the same experiment: the state at
 ``dt, 2 dt, ..., duration`` (``dt`` is ``integration.step_size``), minus the transient rows. The
 step the solver takes is chosen by its error controller from ``integration.rel_tol`` and
-``abs_tol``; ``dt`` only sets where the solution is sampled. The whole batch (states x nodes x
-members) is one system, so every member shares the solver's steps and the error norm is taken
-over all of them.
+``abs_tol``; ``dt`` only sets where the solution is sampled. A run's nodes are one system (they
+share the solver's steps); in a sweep every member is solved as its own system
+(:func:`solve_members`: a loop over members with scipy, ``vmap`` with diffrax), so a member's
+numbers do not depend on the others or on how the sweep is chunked.
 
 =========  ==================================  ==========================================
 method     numpy backend (scipy)               jax backend (diffrax)
@@ -60,6 +61,7 @@ __all__ = [
     "jacobian_source",
     "max_steps_for",
     "simulate_adaptive",
+    "solve_members",
 ]
 
 log = logging.getLogger(__name__)
@@ -69,8 +71,9 @@ BACKEND_METHODS = {"numpy": ("dopri5", "lsoda"), "jax": ("dopri5", "tsit5")}
 _SCIPY_METHODS = {"dopri5": "RK45", "lsoda": "LSODA"}
 
 
-def adaptive_plan(experiment) -> RunPlan:
-    """The arrays of an adaptive run, as :func:`~brainspec.simulate.make_plan` builds them.
+def adaptive_plan(experiment, **options) -> RunPlan:
+    """The arrays of an adaptive run, as :func:`~brainspec.simulate.make_plan` builds them
+    (``options``: its ``initial_states``, ``parameter_values`` and ``batch``).
 
     The plan's kernel carries the adaptive method's name (for labelling results); it is not a
     fixed-step kernel and must not be given to a backend's ``simulate``.
@@ -91,7 +94,7 @@ def adaptive_plan(experiment) -> RunPlan:
     fixed = experiment.model_copy(
         update={"integration": integ.model_copy(update={"method": "Euler"})}
     )
-    plan = make_plan(fixed)
+    plan = make_plan(fixed, **options)
     if plan.sigma is not None:
         raise SpecError(
             f"integration.noise is set, but adaptive methods ({method}) are deterministic",
@@ -118,6 +121,46 @@ def simulate_adaptive(experiment, engine) -> tuple[np.ndarray, RunPlan]:
     integ = experiment.integration
     method = integ.method.lower()
     name = getattr(engine, "NAME", str(engine))
+    _check_method(name, method)
+    plan = adaptive_plan(experiment)
+    if name == "numpy":
+        trace = _solve_scipy(plan, integ.rel_tol, integ.abs_tol)
+    else:
+        trace = _solve_diffrax(plan, integ.rel_tol, integ.abs_tol)
+    return trace, plan
+
+
+def solve_members(plan: RunPlan, engine, rtol: float, atol: float):
+    """Integrate every batch member of an adaptive ``plan`` as its own system (its own steps,
+    so a member's result does not depend on the others: sweeps give the same numbers however
+    they are chunked).
+
+    Returns the trace ``(n_records, n_states, n_nodes, n_batch)`` and ``{member: reason}`` for
+    the members whose solve failed (their rows are NaN from where they failed).
+    """
+    name = getattr(engine, "NAME", str(engine))
+    _check_method(name, plan.kernel.method)
+    if name == "jax":
+        return _solve_diffrax_members(plan, rtol, atol)
+    n_batch = plan.x0.shape[-1]
+    trace = np.full(plan.trace_shape(), np.nan)
+    failures = {}
+    for b in range(n_batch):
+        member = dataclasses.replace(
+            plan,
+            x0=plan.x0[..., b : b + 1],
+            params=plan.params[..., b : b + 1],
+            inputs=plan.inputs[..., b : b + 1],
+        )
+        try:
+            trace[..., b : b + 1] = _solve_scipy(member, rtol, atol)
+        except SimulationError as err:
+            failures[b] = str(err)
+    return trace, failures
+
+
+def _check_method(name: str, method: str) -> None:
+    """Refuse a backend without adaptive integrators, or a method the backend lacks."""
     if name not in BACKEND_METHODS:
         raise SpecError(
             f"the {name} backend has no adaptive integrator (method {method})",
@@ -129,12 +172,6 @@ def simulate_adaptive(experiment, engine) -> tuple[np.ndarray, RunPlan]:
             f"method '{method}' is not available on the {name} backend",
             hint=f"use method dopri5, or run with backend='{other}'",
         )
-    plan = adaptive_plan(experiment)
-    if name == "numpy":
-        trace = _solve_scipy(plan, integ.rel_tol, integ.abs_tol)
-    else:
-        trace = _solve_diffrax(plan, integ.rel_tol, integ.abs_tol)
-    return trace, plan
 
 
 def _dfun(plan: RunPlan, backend) -> Callable:
@@ -290,8 +327,10 @@ _SOLVERS: dict[tuple, Callable] = {}
 _DTMIN_ULPS = 100
 
 
-def _diffrax_solver(plan: RunPlan) -> Callable:
-    """A jitted ``solve(ts, X0, P, C, rtol, atol, dtmin)`` for the program, method and budget."""
+def _diffrax_solver(plan: RunPlan, per_member: bool = False) -> Callable:
+    """A jitted ``solve(ts, X0, P, C, rtol, atol, dtmin)`` for the program, method and budget
+    (``per_member``: vmapped over the batch axis, each member with its own steps; the results
+    and step counts then have one entry per member)."""
     import diffrax
     import jax
     import jax.numpy as jnp
@@ -300,7 +339,7 @@ def _diffrax_solver(plan: RunPlan) -> Callable:
 
     method = plan.kernel.method
     max_steps = max_steps_for(plan)
-    key = (plan.kernel.program.key, method, max_steps)
+    key = (plan.kernel.program.key, method, max_steps, per_member)
     if key in _SOLVERS:
         return _SOLVERS[key]
     dfun = _dfun(plan, backend)
@@ -323,17 +362,18 @@ def _diffrax_solver(plan: RunPlan) -> Callable:
         )  # fmt: skip
         return jnp.stack(sol.ys, axis=1), sol.result, sol.stats["num_steps"]
 
+    if per_member:
+        solve = jax.vmap(solve, in_axes=(None, -1, -1, -1, None, None, None), out_axes=(-1, 0, 0))
     _SOLVERS[key] = jax.jit(solve)
     return _SOLVERS[key]
 
 
-def _solve_diffrax(plan: RunPlan, rtol: float, atol: float) -> np.ndarray:
-    import diffrax
+def _run_diffrax(plan: RunPlan, rtol: float, atol: float, per_member: bool):
     import jax.numpy as jnp
 
     from brainspec.backends.jax import x64
 
-    solve = _diffrax_solver(plan)
+    solve = _diffrax_solver(plan, per_member)
     times = plan.times()
     dtmin = _DTMIN_ULPS * np.finfo(float).eps * times[-1]
     with x64():
@@ -342,15 +382,43 @@ def _solve_diffrax(plan: RunPlan, rtol: float, atol: float) -> np.ndarray:
             jnp.asarray(times, f64), jnp.asarray(plan.x0, f64), jnp.asarray(plan.params, f64),
             jnp.asarray(plan.inputs, f64), f64(rtol), f64(atol), f64(dtmin),
         )  # fmt: skip
-        trace = np.asarray(ys)
-        if result != diffrax.RESULTS.successful:
-            finite = np.isfinite(trace).reshape(times.size, -1).all(axis=1)
-            reached = float(times[np.argmin(finite)]) if not finite.all() else None
-            near = "" if reached is None else f" before t = {reached:g}"
-            raise SimulationError(
-                f"{plan.kernel.method} (diffrax) stopped{near} after {int(steps)} steps: "
-                f"{diffrax.RESULTS[result]} The model diverged or is too stiff for the "
-                "tolerances; try lsoda on the numpy backend or looser tolerances",
-                time=reached,
-            )
+        return np.asarray(ys), result, np.asarray(steps)
+
+
+def _diffrax_failure(plan: RunPlan, trace: np.ndarray, result, steps) -> SimulationError | None:
+    """The error of a failed diffrax solve (``trace`` its rows, NaN after a blow-up), or None."""
+    import diffrax
+
+    if result == diffrax.RESULTS.successful:
+        return None
+    times = plan.times()
+    finite = np.isfinite(trace).reshape(times.size, -1).all(axis=1)
+    reached = float(times[np.argmin(finite)]) if not finite.all() else None
+    near = "" if reached is None else f" before t = {reached:g}"
+    return SimulationError(
+        f"{plan.kernel.method} (diffrax) stopped{near} after {int(steps)} steps: "
+        f"{diffrax.RESULTS[result]} The model diverged or is too stiff for the "
+        "tolerances; try lsoda on the numpy backend or looser tolerances",
+        time=reached,
+    )
+
+
+def _solve_diffrax(plan: RunPlan, rtol: float, atol: float) -> np.ndarray:
+    trace, result, steps = _run_diffrax(plan, rtol, atol, per_member=False)
+    error = _diffrax_failure(plan, trace, result, steps)
+    if error is not None:
+        raise error
     return trace
+
+
+def _solve_diffrax_members(plan: RunPlan, rtol: float, atol: float):
+    import jax
+
+    trace, result, steps = _run_diffrax(plan, rtol, atol, per_member=True)
+    failures = {}
+    for b in range(trace.shape[-1]):
+        one = jax.tree_util.tree_map(lambda v, b=b: v[b], result)
+        error = _diffrax_failure(plan, trace[..., b], one, steps[b])
+        if error is not None:
+            failures[b] = str(error)
+    return trace, failures
