@@ -3,7 +3,9 @@
 
 In a model with ``M = number_of_modes`` modes, state variables, derived variables and coupling
 inputs have one value per mode; a parameter is a scalar (shared by the modes), a vector (a list
-of ``M`` values, one per mode) or a matrix (``M`` lists of ``M`` values). Equations are written
+of ``M`` values, one per mode; per-node values of a scalar parameter are therefore read as per
+mode when there are as many nodes as modes) or a matrix (``M`` lists of ``M`` values). Sweeps vary
+scalar parameters only. Equations are written
 elementwise, as TVB's documentation writes the equations of mode ``i``, with two functions that
 mix modes:
 
