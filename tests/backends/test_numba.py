@@ -221,7 +221,7 @@ def test_render_source_is_the_compiled_module(spring):
     kernel = make_plan(experiment(spring)).kernel
     text = nb.render_source(kernel)
     assert "def integrate(X, P, C, W, dt, start, count, n_transient, out):" in text
-    assert "for _m in _prange(X.shape[1]):" in text
+    assert "for _j in range(_B):" in text  # members innermost, in blocks
     assert text == nb.render_source(kernel)  # deterministic: its hash names the cache file
     scope = nb.compile_kernel(kernel)
     assert scope is nb.compile_kernel(kernel)

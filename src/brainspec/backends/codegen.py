@@ -69,7 +69,7 @@ _FUNCTION_NAMES = {
 
 _RESERVED = frozenset(
     {"t", "dt", "dfun", "gfun", "step", "outputs", "coupling_pre", "coupling_post", "integrate",
-     "integrate_serial", "integrate_network", "scan_chunk"}
+     "integrate_serial", "integrate_stats", "integrate_network", "run_blocks", "scan_chunk"}
 )  # fmt: skip
 
 

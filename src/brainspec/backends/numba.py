@@ -1,16 +1,21 @@
-"""The numba backend: the generated kernel compiled to scalar loops, parallel over members.
+"""The numba backend: the generated kernel compiled to vectorised loops over members.
 
 The kernel source of :mod:`brainspec.backends.codegen` (the same text the numpy backend runs) is
 put into a module (see :func:`render_source`) whose functions are compiled with ``numba.njit``,
-together with a driver ``integrate`` specialised to the model: it unpacks each state, parameter
-and input into a scalar, calls ``step`` once per time step and writes the recorded rows.
+together with drivers specialised to the model (``integrate`` writes the recorded rows,
+``integrate_stats`` keeps running statistics, ``integrate_serial`` runs one member): they call
+``step`` once per member and time step.
 
 Loop layout
-    Nodes and batch members are flattened into ``M`` independent members, and ``integrate`` runs
-    ``for m in prange(M)`` with the time loop inside, so each member's state stays in registers.
-    Networks will need every node at every step; the time loop then moves outside the ``prange``
-    over nodes (one parallel sweep per step), which only changes ``integrate``. A run of one
-    member calls ``integrate_serial``, the same loop without threads (it compiles faster).
+    Nodes and batch members are flattened into ``M`` independent members. A batch runs in
+    blocks of :data:`BLOCK` members, members innermost: a block's states, parameters and
+    statistics live in one local array, row by row, and the inner loop steps every member of
+    the block with straight-line code (``step`` and ``dfun`` are inlined, and :func:`exp` has
+    no branches), which LLVM vectorises. Blocks run on a thread pool (the kernels release the
+    GIL; :func:`run_blocks`), which compiles much faster than ``prange``. A run of fewer than
+    :data:`SERIAL_BELOW` members calls ``integrate_serial``, one member at a time with its
+    state in scalars. Networks step every node at every step in ``integrate_network``
+    (``prange`` over batch members).
 Time chunks and noise
     The run goes chunk by chunk (:func:`~brainspec.integrators.plan.time_chunks`); the state is
     carried between chunks in an array and the noise of each chunk is drawn on the host with
@@ -45,33 +50,105 @@ import os
 import re
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import numba
 import numpy as np
+from llvmlite import ir
 from numba import njit
+from numba.core import types
+from numba.extending import intrinsic
 
 from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec, kernel_source
 from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = [
+    "BLOCK",
     "NAME",
+    "SERIAL_BELOW",
     "cache_dir",
     "compile_kernel",
     "namespace",
     "render_source",
+    "run_blocks",
     "simulate",
     "simulate_stats",
+    "vexp",
 ]
 
 NAME = "numba"
 
 _scalar = njit(cache=True, error_model="numpy")
 
-# -- the scalar namespace: numpy semantics on floats ------------------------------------------
-exp, log, sqrt, sin, cos, tan = np.exp, np.log, np.sqrt, np.sin, np.cos, np.tan
-tanh, sinh, cosh, arcsin, arccos = np.tanh, np.sinh, np.cosh, np.arcsin, np.arccos
-arctan, arctan2, floor, ceil, mod = np.arctan, np.arctan2, np.floor, np.ceil, np.mod
+
+# -- exp: branch-free, so that loops over members vectorise --------------------------------------
+@intrinsic
+def _as_float(typingctx, bits):
+    """The float64 whose IEEE bits are the int64 ``bits`` (an LLVM bitcast: it vectorises)."""
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+
+    return types.float64(types.int64), codegen
+
+
+@intrinsic
+def _as_bits(typingctx, value):
+    """The IEEE bits of the float64 ``value`` as an int64 (an LLVM bitcast: it vectorises)."""
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+
+    return types.int64(types.float64), codegen
+
+
+_INV_LN2 = 1.44269504088896338700e00
+_LN2_HI, _LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10  # hi + lo = ln 2
+_SHIFT = 6755399441055744.0  # 1.5 * 2**52: adding it rounds to an integer, kept in the low bits
+_P1, _P2, _P3 = 1.66666666666666019037e-01, -2.77777777770155933842e-03, 6.61375632143793436117e-05
+_P4, _P5 = -1.65339022054652515390e-06, 4.13813679705723846039e-08
+
+
+@_scalar
+def vexp(x):
+    """``exp(x)`` for float64, within 1 ulp, with no branches (so a loop calling it vectorises).
+
+    libm's ``exp`` is a scalar call that stops LLVM from vectorising a loop over members; this
+    one is straight-line arithmetic (the block drivers' copy of the kernel calls it; one member
+    at a time, libm's is faster). Method: Cody & Waite's range reduction, ``x = k ln2 + r``
+    with ``k = round(x / ln2)``, ``|r| <= ln2 / 2`` and ``ln 2`` split into a part exact in
+    products with ``k`` and a small rest; then ``exp(r) = 1 + 2r / (2 - R(r))`` (written as
+    ``1 - ((lo - r c / (2 - c)) - hi)``, ``c = r - r**2 R(r**2)``) with the degree-5 Remez
+    polynomial ``R`` and the constants of fdlibm's ``e_exp.c`` (Sun Microsystems, freely
+    distributable). ``2**k`` is built from its bits, as two factors ``2**(k//2) * 2**(k - k//2)``
+    so that results near overflow need no intermediate infinity and subnormal results round
+    once. Beyond the range, the argument is held at -746 or 710 (giving 0 and inf); nan stays
+    nan. Measured: at most 0.9 ulp from the exact value; about 90% of results equal libm's.
+    """
+    xc = x if x < 710.0 else 710.0
+    xc = xc if xc > -746.0 else -746.0  # nan becomes 710 here and is given back at the end
+    shifted = xc * _INV_LN2 + _SHIFT
+    kf = shifted - _SHIFT  # round(x / ln2), ties to even
+    k = _as_bits(shifted) - _as_bits(_SHIFT)
+    hi = xc - kf * _LN2_HI
+    lo = kf * _LN2_LO
+    r = hi - lo
+    rr = r * r
+    c = r - rr * (_P1 + rr * (_P2 + rr * (_P3 + rr * (_P4 + rr * _P5))))
+    y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi)
+    half = k >> 1
+    result = (y * _as_float((half + 1023) << 52)) * _as_float((k - half + 1023) << 52)
+    return result if x == x else x + x
+
+
+# -- the rest of the scalar namespace: numpy semantics on floats ---------------------------------
+# math's functions compile faster than numpy's ufuncs and, under error_model="numpy", give the
+# same values and the same nan for arguments out of their domain (log(-1), sqrt(-1), asin(2)).
+exp, log, sqrt, sin, cos, tan = math.exp, math.log, math.sqrt, math.sin, math.cos, math.tan
+tanh, sinh, cosh, arcsin, arccos = math.tanh, math.sinh, math.cosh, math.asin, math.acos
+arctan, arctan2 = math.atan, math.atan2
+floor, ceil, mod = np.floor, np.ceil, np.mod  # floats (math.floor gives ints), Python's mod sign
 pi, nan = np.pi, np.nan
 erf, erfc = math.erf, math.erfc
 
@@ -148,6 +225,58 @@ def namespace() -> dict:
     return {name: scope[name] for name in NAMESPACE_NAMES}
 
 
+# -- running blocks of members on threads ----------------------------------------------------------
+#: members per block of the block kernels (a multiple of every SIMD width)
+BLOCK = 64
+#: batches of fewer members run ``integrate_serial`` (a block would be mostly padding)
+SERIAL_BELOW = 16
+
+_POOL: dict = {}  # threads -> ThreadPoolExecutor, made on first use, dropped in forked children
+_POOL_LOCK = threading.Lock()
+
+
+def _pool(workers: int):
+    """The module's thread pool of ``workers`` threads (started as they are needed)."""
+    with _POOL_LOCK:
+        if workers not in _POOL:
+            from concurrent.futures import ThreadPoolExecutor
+
+            for old in _POOL.values():
+                old.shutdown(wait=False)
+            _POOL.clear()
+            _POOL[workers] = ThreadPoolExecutor(workers, thread_name_prefix="brainspec-numba")
+        return _POOL[workers]
+
+
+os.register_at_fork(after_in_child=_POOL.clear)  # a child has none of the parent's threads
+
+
+def run_blocks(kernel, members: int, *args) -> None:
+    """Run ``kernel(*args, b0, b1)`` over all ``ceil(members / BLOCK)`` blocks of members.
+
+    The blocks are split into at most ``numba.config.NUMBA_NUM_THREADS`` contiguous shares;
+    the calling thread runs the first and a thread pool the others (the kernels release the
+    GIL). Every share is waited for; then the first error raised by any share is raised.
+    """
+    threads = max(1, int(numba.config.NUMBA_NUM_THREADS))
+    n_blocks = -(-members // BLOCK)
+    shares = max(1, min(threads, n_blocks))
+    edges = [n_blocks * i // shares for i in range(shares + 1)]
+    if shares == 1:
+        kernel(*args, 0, n_blocks)
+        return
+    from concurrent.futures import wait
+
+    pool = _pool(threads - 1)
+    futures = [pool.submit(kernel, *args, edges[i], edges[i + 1]) for i in range(1, shares)]
+    try:
+        kernel(*args, edges[0], edges[1])
+    finally:
+        wait(futures)  # no thread may still write into the arrays when this returns
+    for future in futures:
+        future.result()
+
+
 # -- the generated module ----------------------------------------------------------------------
 def _backend_stamp() -> str:
     """Identifies this file and numba's version (stale kernels must not outlive a change here)."""
@@ -158,36 +287,45 @@ def _backend_stamp() -> str:
     return f"numba {numba.__version__}, backend {hashlib.sha256(text).hexdigest()[:12]}"
 
 
-def _driver(kernel: KernelSpec, name: str, parallel: bool) -> list[str]:
-    """The source of the driver ``name`` (unrolled over states, parameters and inputs)."""
+#: kernel functions the drivers of single members use only (no copy for the block drivers)
+_NOT_STEPPED = re.compile(r"outputs|coupling_pre|coupling_post|stimulus_\d+")
+
+
+def _vector_kernel(source: str) -> str:
+    """The functions ``step`` needs, renamed ``_vec_<name>`` and calling :func:`vexp` for
+    ``exp``, for the block drivers (user names cannot start with ``_``; see codegen)."""
+    chunks = re.split(r"^(?=def )", source, flags=re.MULTILINE)[1:]
+    chunks = [c for c in chunks if not _NOT_STEPPED.fullmatch(re.match(r"def (\w+)", c)[1])]
+    names = [re.match(r"def (\w+)", c)[1] for c in chunks]
+    text = "".join(chunks)
+    for name in names:
+        text = re.sub(rf"\b{name}\(", f"_vec_{name}(", text)
+    return re.sub(r"\bexp\(", "_vexp(", text)
+
+
+def _names(kernel: KernelSpec) -> tuple[list[str], list[str], list[str], int]:
+    """Local names of the states, parameters and inputs, and the number of noisy states."""
     prog = kernel.program
-    states = [f"_s{i}" for i in range(len(prog.states))]
-    params = [f"_p{i}" for i in range(len(prog.parameters))]
-    inputs = [f"_c{i}" for i in range(len(prog.coupling_inputs))]
-    noise = [f", W[_i, {j}, _m]" for j in range(len(kernel.noise_states))]
+    return (
+        [f"_s{i}" for i in range(len(prog.states))],
+        [f"_p{i}" for i in range(len(prog.parameters))],
+        [f"_c{i}" for i in range(len(prog.coupling_inputs))],
+        len(kernel.noise_states),
+    )
+
+
+def _serial_driver(kernel: KernelSpec) -> list[str]:
+    """``integrate_serial``: member by member, each member's state in scalars (for one member)."""
+    states, params, inputs, n_noisy = _names(kernel)
+    noise = [f"W[_i, {j}, _m]" for j in range(n_noisy)]
     results = [f"_r{i}" for i in range(len(states))]
     unpack = ", ".join(results) + ("," if len(results) == 1 else "")
-    call = ", ".join([*states, *params, *inputs, "_n * dt", "dt"]) + "".join(noise)
-    doc = (
-        [
-            '    """Steps ``start .. start + count - 1`` of every member, members in parallel.',
-            "",
-            "    ``X`` (n_states, M) is the current state, updated in place; ``P``",
-            "    (n_parameters, M), ``C`` (n_inputs, M) and ``W`` (count, n_noisy, M), the chunk's",
-            "    noise increments.",
-            "    The state after step ``n >= n_transient`` goes to ``out[n - n_transient]``.",
-            '    """',
-        ]
-        if parallel
-        else [
-            '    """``integrate`` compiled without threads (it compiles faster; for one member)."""'
-        ]
-    )
+    call = ", ".join([*states, *params, *inputs, "_n * dt", "dt", *noise])
     return [
-        f"@_njit(parallel={parallel}, **_JIT)",
-        f"def {name}(X, P, C, W, dt, start, count, n_transient, out):",
-        *doc,
-        f"    for _m in {'_prange' if parallel else 'range'}(X.shape[1]):",
+        "@_njit(**_JIT)",
+        "def integrate_serial(X, P, C, W, dt, start, count, n_transient, out):",
+        '    """``integrate`` member by member, without threads or blocks (for one member)."""',
+        "    for _m in range(X.shape[1]):",
         *(f"        {s} = X[{i}, _m]" for i, s in enumerate(states)),
         *(f"        {p} = P[{i}, _m]" for i, p in enumerate(params)),
         *(f"        {c} = C[{i}, _m]" for i, c in enumerate(inputs)),
@@ -203,61 +341,161 @@ def _driver(kernel: KernelSpec, name: str, parallel: bool) -> list[str]:
     ]
 
 
-def _stats_driver(kernel: KernelSpec) -> list[str]:
-    """``integrate_stats``: like ``integrate``, but each member keeps running statistics of its
-    recorded steps (Welford's mean and M2, min, max) instead of writing rows; ``F`` notes the
-    first recorded step (and ``G`` the state) where a member became non-finite."""
-    prog = kernel.program
-    n = len(prog.states)
-    states = [f"_s{i}" for i in range(n)]
-    params = [f"_p{i}" for i in range(len(prog.parameters))]
-    inputs = [f"_c{i}" for i in range(len(prog.coupling_inputs))]
-    noise = [f", W[_i, {j}, _m]" for j in range(len(kernel.noise_states))]
+def _block_driver(kernel: KernelSpec, stats: bool) -> list[str]:
+    """``_integrate_block`` (rows) or ``_stats_block`` (statistics), and their entry points.
+
+    The block kernel integrates blocks ``b0 .. b1 - 1`` of ``BLOCK`` members. A block's rows
+    (states, parameters, inputs and noise increments; with ``stats`` also the mean, M2, min and
+    max of each state, and the first non-finite step and state) are ``Z[row * _B + j]`` of one
+    local array: every access is a constant offset plus ``j``, the block size is a compile-time
+    constant and the loop over ``j`` is straight-line, so LLVM vectorises the step. The work
+    that differs between steps or members (noise, recording, statistics) has loops of its own.
+    """
+    states, params, inputs, n_noisy = _names(kernel)
+    n, n_p, n_c = len(states), len(params), len(inputs)
+    w0 = n + n_p + n_c  # first noise row
+    a0 = w0 + n_noisy  # with stats: first mean row, then M2, min, max, and F, G
+    f0 = a0 + 4 * n
+    n_rows = f0 + 2 if stats else a0
+
+    def z(row: int | str) -> str:
+        return f"Z[{row} * _B + _j]" if row else "Z[_j]"
+
+    name, entry = (
+        ("_stats_block", "integrate_stats") if stats else ("_integrate_block", "integrate")
+    )
+    args = f"X, P, C, W, dt, start, count, n_transient, {'S, F, G' if stats else 'out'}"
+    legend = [f"X {0}-{n - 1}"]
+    for label, lo, hi in (("P", n, n + n_p), ("C", n + n_p, w0), ("W", w0, a0)):
+        legend += [f"{label} {lo}-{hi - 1}"] if hi > lo else []
+    if stats:
+        legend += [f"S {a0}-{f0 - 1} (S[i, q] in row {a0} + {n} i + q)", f"F {f0}", f"G {f0 + 1}"]
     results = [f"_r{i}" for i in range(n)]
     unpack = ", ".join(results) + ("," if n == 1 else "")
-    call = ", ".join([*states, *params, *inputs, "_n * dt", "dt"]) + "".join(noise)
-    stats = [f"_a{i}, _q{i}, _lo{i}, _hi{i}" for i in range(n)]
-    body = [
-        "@_njit(parallel=True, **_JIT)",
-        "def integrate_stats(X, P, C, W, dt, start, count, n_transient, S, F, G):",
-        '    """Running statistics per member and state: S[0] mean, S[1] M2, S[2] min, S[3] max."""',
-        "    for _m in _prange(X.shape[1]):",
-        *(f"        {s} = X[{i}, _m]" for i, s in enumerate(states)),
-        *(f"        {p} = P[{i}, _m]" for i, p in enumerate(params)),
-        *(f"        {c} = C[{i}, _m]" for i, c in enumerate(inputs)),
-        *(
-            f"        {st} = S[0, {i}, _m], S[1, {i}, _m], S[2, {i}, _m], S[3, {i}, _m]"
-            for i, st in enumerate(stats)
-        ),
+    call = [*(z(r) for r in range(w0)), "_t", "dt", *(z(w0 + r) for r in range(n_noisy))]
+    call_lines = [
+        "                    " + ", ".join(call[i : i + 4]) + "," for i in range(0, len(call), 4)
+    ]
+
+    def load(array: str, first: int, count: int) -> list[str]:
+        if not count:
+            return []
+        return [
+            f"            for _q in range({count}):",
+            f"                {z(f'({first} + _q)' if first else '_q')} = {array}[_q, _m]",
+        ]
+
+    lines = [
+        "@_njit(nogil=True, **_JIT)",
+        f"def {name}({args}, b0, b1):",
+        f'    """Blocks ``b0 .. b1 - 1`` of ``{entry}``, ``_B`` members each, members innermost.',
+        "",
+        "    ``Z[row * _B + j]`` holds row ``row`` of the block's member ``j``; rows:",
+        f"    {', '.join(legend)}.",
+        "    The last block is padded with copies of its last member (never written out).",
+        '    """',
+        "    _M = X.shape[1]",
+        f"    Z = _np.zeros({n_rows} * _B)",
+        "    for _b in range(b0, b1):",
+        "        _m0 = _b * _B",
+        "        _nj = min(_B, _M - _m0)",
+        "        for _j in range(_B):",
+        "            _m = _m0 + min(_j, _nj - 1)",
+        *load("X", 0, n),
+        *load("P", n, n_p),
+        *load("C", n + n_p, n_c),
+    ]
+    if stats:
+        lines += [
+            f"            for _q in range({4 * n}):",
+            f"                {z(f'({a0} + _q)')} = S[_q // {n}, _q % {n}, _m]",
+            f"            {z(f0)} = F[_m]",
+            f"            {z(f0 + 1)} = G[_m]",
+        ]
+    lines += [
         "        for _i in range(count):",
         "            _n = start + _i",
-        f"            {unpack} = step({call})",
-        *(f"            {s} = float({r})" for s, r in zip(states, results, strict=True)),
+        "            _t = _n * dt",
         "            _k = _n - n_transient",
+    ]
+    if n_noisy:
+        lines += [
+            f"            for _q in range({n_noisy}):",
+            "                for _j in range(_nj):",
+            f"                    {z(f'({w0} + _q)')} = W[_i, _q, _m0 + _j]",
+        ]
+    lines += [
+        "            for _j in range(_B):",
+        f"                {unpack} = _vec_step(",
+        *call_lines,
+        "                )",
+        *(f"                {z(r)} = {res}" for r, res in enumerate(results)),
         "            if _k >= 0:",
     ]
-    for i, s in enumerate(states):
-        body += [
-            f"                _d = {s} - _a{i}",
-            f"                _a{i} += _d / (_k + 1)",
-            f"                _q{i} += _d * ({s} - _a{i})",
-            f"                if {s} < _lo{i}:",
-            f"                    _lo{i} = {s}",
-            f"                if {s} > _hi{i}:",
-            f"                    _hi{i} = {s}",
-            f"                if F[_m] < 0 and not abs({s}) < _np.inf:",
-            "                    F[_m] = _k",
-            f"                    G[_m] = {i}",
+    if stats:
+        mean, m2, lo, hi = (z(f"({a0 + i * n} + _q)") for i in range(4))
+        lines += [
+            "                _w = 1.0 / (_k + 1)  # the weight of step _k in the running mean",
+            f"                for _q in range({n}):",
+            "                    for _j in range(_B):",
+            f"                        _x = {z('_q')}",
+            f"                        _d = _x - {mean}",
+            f"                        _a = {mean} + _d * _w",
+            f"                        {mean} = _a",
+            f"                        {m2} = {m2} + _d * (_x - _a)",
+            f"                        _v = {lo}",
+            f"                        {lo} = _x if _x < _v else _v",
+            f"                        _v = {hi}",
+            f"                        {hi} = _x if _x > _v else _v",
+            f"                        _bad = ({z(f0)} < 0) & (not abs(_x) < _np.inf)",
+            f"                        {z(f0)} = _k if _bad else {z(f0)}",
+            f"                        {z(f0 + 1)} = _q if _bad else {z(f0 + 1)}",
         ]
-    body += [
-        *(f"        X[{i}, _m] = {s}" for i, s in enumerate(states)),
-        *(
-            f"        S[0, {i}, _m], S[1, {i}, _m], S[2, {i}, _m], S[3, {i}, _m] = {st}"
-            for i, st in enumerate(stats)
-        ),
+    else:
+        lines += [
+            f"                for _q in range({n}):",
+            "                    for _j in range(_nj):",
+            f"                        out[_k, _q, _m0 + _j] = {z('_q')}",
+        ]
+    lines += [
+        "        for _j in range(_nj):",
+        f"            for _q in range({n}):",
+        f"                X[_q, _m0 + _j] = {z('_q')}",
+    ]
+    if stats:
+        lines += [
+            f"            for _q in range({4 * n}):",
+            f"                S[_q // {n}, _q % {n}, _m0 + _j] = {z(f'({a0} + _q)')}",
+            f"            F[_m0 + _j] = int({z(f0)})",
+            f"            G[_m0 + _j] = int({z(f0 + 1)})",
+        ]
+    doc = (
+        [
+            '    """Running statistics of the recorded steps per member and state (Welford\'s',
+            "    mean in S[0] and M2 in S[1], the min in S[2], the max in S[3]); ``F`` notes the",
+            "    first recorded step where a member became non-finite (``-1``: none yet) and ``G``",
+            '    the state. Arguments as for ``integrate``, with ``S, F, G`` for ``out``."""',
+        ]
+        if stats
+        else [
+            '    """Steps ``start .. start + count - 1`` of every member, in blocks on threads.',
+            "",
+            "    ``X`` (n_states, M) is the current state, updated in place; ``P``",
+            "    (n_parameters, M), ``C`` (n_inputs, M) and ``W`` (count, n_noisy, M), the chunk's",
+            "    noise increments.",
+            "    The state after step ``n >= n_transient`` goes to ``out[n - n_transient]``.",
+            '    """',
+        ]
+    )
+    lines += [
+        "",
+        "",
+        f"def {entry}({args}):",
+        *doc,
+        f"    _run_blocks({name}, X.shape[1], {args})",
         "",
     ]
-    return body
+    return lines
 
 
 def _network_driver(kernel: KernelSpec) -> list[str]:
@@ -332,7 +570,7 @@ def _network_driver(kernel: KernelSpec) -> list[str]:
 
 
 def render_source(kernel: KernelSpec) -> str:
-    """The full generated numba module for ``kernel``: the kernel functions and ``integrate``.
+    """The full generated numba module for ``kernel``: the kernel functions and the drivers.
 
     Examples
     --------
@@ -345,24 +583,35 @@ def render_source(kernel: KernelSpec) -> str:
     """
     prog = kernel.program
     names = ", ".join(NAMESPACE_NAMES)
+    network = kernel.coupling is not None or bool(kernel.stimuli)
     header = [
         f'"""brainspec numba kernel: program {prog.name}, method {kernel.method}, noise '
         f'{kernel.noise} (generated by brainspec.backends.numba; do not edit)."""',
         f"# {_backend_stamp()}",
         "import numpy as _np",
         "from numba import njit as _njit",
-        "from numba import prange as _prange",
+        *(["from numba import prange as _prange"] if network else []),
         "",
         f"from brainspec.backends.numba import {names}  # noqa: F401",
+        "from brainspec.backends.numba import run_blocks as _run_blocks",
+        "from brainspec.backends.numba import vexp as _vexp",
         "",
+        f"_B = {BLOCK}  # members per block (brainspec.backends.numba.BLOCK)",
         "# numba caches functions defined in files only",
         '_JIT = {"cache": "__file__" in globals(), "error_model": "numpy"}',
+        '_INLINE = {**_JIT, "inline": "always"}  # into the block drivers, so that loops vectorise',
         "",
     ]
-    body = re.sub(r"^def ", "@_njit(**_JIT)\ndef ", kernel_source(kernel), flags=re.MULTILINE)
-    drivers = _driver(kernel, "integrate", True) + _driver(kernel, "integrate_serial", False)
-    drivers += _stats_driver(kernel)
-    if kernel.coupling is not None or kernel.stimuli:
+    source = kernel_source(kernel)
+    body = re.sub(r"^def ", "@_njit(**_JIT)\ndef ", source, flags=re.MULTILINE)
+    vector = [
+        "# -- for the block drivers: the step again, inlined, with the branch-free exp (vexp),",
+        "# so that the loop over a block's members vectorises",
+        re.sub(r"^def ", "@_njit(**_INLINE)\ndef ", _vector_kernel(source), flags=re.MULTILINE),
+    ]
+    drivers = [*_serial_driver(kernel), *vector, *_block_driver(kernel, stats=False)]
+    drivers += _block_driver(kernel, stats=True)
+    if network:
         drivers += _network_driver(kernel)
     return "\n".join([*header, body, *drivers]).rstrip() + "\n"
 
@@ -517,7 +766,9 @@ def simulate(plan: RunPlan) -> np.ndarray:
         return _simulate_network(plan)
     n_states = plan.x0.shape[0]
     members = int(np.prod(plan.batch_shape))
-    integrate = compile_kernel(plan.kernel)["integrate" if members > 1 else "integrate_serial"]
+    integrate = compile_kernel(plan.kernel)[
+        "integrate" if members >= SERIAL_BELOW else "integrate_serial"
+    ]
     X = _flat(plan.x0, members).copy()
     P, C = _flat(plan.params, members), _flat(plan.inputs, members)
     recorder = Recorder(plan)
