@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+import tempfile
 import time
 
 
@@ -34,3 +36,21 @@ def report(name: str, ours: float, baseline: float, limit: float | None = None) 
     print(
         f"{name}: brainspec {ours * 1e3:.1f} ms, baseline {baseline * 1e3:.1f} ms, ratio {ratio:.2f}{target}"
     )
+
+
+def cold_caches():
+    """Forget every compiled and lowered form, so the next run parses, lowers and compiles.
+
+    The first run in the process also pays numba's one-off initialisation (about 0.4 s).
+    """
+    from brainspec import simulate
+    from brainspec.backends import numba as nb
+    from brainspec.symbolic import model
+
+    os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
+    simulate._PROGRAMS.clear()
+    model._parse_cached.cache_clear()
+    model._scalar_cached.cache_clear()
+    nb._CACHE.clear()
+    for name in [m for m in sys.modules if m.startswith("brainspec_numba_")]:
+        del sys.modules[name]

@@ -4,9 +4,11 @@ Baselines, run in this process:
 - a plain numpy Heun loop in Python (the state as one float64 array, the same arithmetic);
 - a hand-written numba loop of the same arithmetic (the limit a compiled kernel can reach).
 
-Targets (issue 3): first run (compile included, empty kernel cache; brainspec, its backends and
-xarray already imported) at most 1/2 of the numpy loop; a repeated run at most 1/20 of it.
-"auto" picks the numpy backend for this size, which steps one member in Python floats.
+Targets (issue 3): first run (compile included, empty kernel caches; brainspec, its backends and
+xarray already imported) at most 1/2 of the numpy loop; a repeated run at most 1/20 of it. The
+first backend to compile pays numba's one-off initialisation in the process (auto, here).
+"auto" picks numba for this size (numpy, stepping one member in Python floats, below 2e5 state
+updates).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import tempfile
 import time
 
 import numpy as np
-from _timing import best_of, report
+from _timing import best_of, cold_caches, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
@@ -89,19 +91,16 @@ def experiment():
 
 
 if __name__ == "__main__":
-    import xarray  # noqa: F401 - imports are not part of a run
+    import xarray  # imports are not part of a run
 
     import brainspec.backends.jax
     import brainspec.backends.numba  # noqa: F401
 
     baseline = best_of(numpy_loop, repeat=1)
     reference = numpy_loop()
-    from brainspec import simulate
-    from brainspec.symbolic import model
-
-    for backend in ("auto", "numba", "jax"):
-        simulate._PROGRAMS.clear()  # each first run parses and lowers the model itself
-        model._parse_cached.cache_clear()
+    xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
+    for backend in ("auto", "numpy", "numba", "jax"):
+        cold_caches()
         exp = experiment()
         start = time.perf_counter()
         data = exp.run(backend).integration.data

@@ -13,7 +13,7 @@ import tempfile
 import time
 
 import numpy as np
-from _timing import best_of, report
+from _timing import best_of, cold_caches, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
@@ -91,9 +91,16 @@ def hand_numba_spring(members: int, steps: int):
 
 
 if __name__ == "__main__":
+    import xarray
+
+    import brainspec.backends.jax
+    import brainspec.backends.numba  # noqa: F401 - imports are not part of a run
+
+    xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
     baseline = best_of(numpy_sweep, repeat=1)
     expected = numpy_sweep()
-    for backend in ("numba", "jax"):
+    for backend in ("auto", "numba", "jax"):
+        cold_caches()  # the first to compile pays numba's one-off initialisation (auto)
         exp = jr_sweep()
         start = time.perf_counter()
         got = exp.run(backend).explorations["mu"].data.sel(reduction="ptp").values

@@ -195,6 +195,22 @@ def test_stats_driver_matches_reductions_of_the_trace(small_chunks):
     assert (got["bad_row"] == -1).all() and (got["bad_state"] == 0).all()
 
 
+@pytest.mark.parametrize("kept", [("min", "max"), ("mean",), ("mean", "m2")])
+def test_stats_driver_keeps_only_what_is_asked(kept):
+    plan = probe_plan(70)
+    got, want = nb.simulate_stats(plan, kept), _trace_stats(nb.simulate(plan))
+    start = {"mean": 0.0, "m2": 0.0, "min": np.inf, "max": -np.inf}
+    for key in ("mean", "m2", "min", "max", "final"):
+        if key in kept or key == "final":
+            np.testing.assert_allclose(got[key], want[key], rtol=1e-12, atol=1e-12, err_msg=key)
+        else:
+            assert (got[key] == start[key]).all(), key
+    source = nb.render_source(plan.kernel, kept)
+    assert ("_lo" in source or "< _v" in source) == ("min" in kept)
+    with pytest.raises(ValueError, match="m2 with mean"):
+        nb.simulate_stats(plan, ("m2",))
+
+
 def test_stats_driver_notes_the_first_non_finite_step(small_chunks):
     blowup = Dynamics(
         name="BlowUp",

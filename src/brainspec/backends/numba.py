@@ -67,6 +67,7 @@ __all__ = [
     "BLOCK",
     "NAME",
     "SERIAL_BELOW",
+    "STATISTICS",
     "cache_dir",
     "compile_kernel",
     "namespace",
@@ -230,6 +231,8 @@ def namespace() -> dict:
 BLOCK = 64
 #: batches of fewer members run ``integrate_serial`` (a block would be mostly padding)
 SERIAL_BELOW = 16
+#: the running statistics ``integrate_stats`` can keep (Welford's mean and M2, min, max)
+STATISTICS = ("mean", "m2", "min", "max")
 
 _POOL: dict = {}  # threads -> ThreadPoolExecutor, made on first use, dropped in forked children
 _POOL_LOCK = threading.Lock()
@@ -341,8 +344,10 @@ def _serial_driver(kernel: KernelSpec) -> list[str]:
     ]
 
 
-def _block_driver(kernel: KernelSpec, stats: bool) -> list[str]:
+def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]:
     """``_integrate_block`` (rows) or ``_stats_block`` (statistics), and their entry points.
+    With ``stats``, only the statistics ``kept`` are updated at each step (the others keep the
+    values they come in with), so a sweep pays for what it asks.
 
     The block kernel integrates blocks ``b0 .. b1 - 1`` of ``BLOCK`` members. A block's rows
     (states, parameters, inputs and noise increments; with ``stats`` also the mean, M2, min and
@@ -434,19 +439,38 @@ def _block_driver(kernel: KernelSpec, stats: bool) -> list[str]:
     ]
     if stats:
         mean, m2, lo, hi = (z(f"({a0 + i * n} + _q)") for i in range(4))
-        lines += [
-            "                _w = 1.0 / (_k + 1)  # the weight of step _k in the running mean",
-            f"                for _q in range({n}):",
-            "                    for _j in range(_B):",
-            f"                        _x = {z('_q')}",
+        welford = [
             f"                        _d = _x - {mean}",
             f"                        _a = {mean} + _d * _w",
             f"                        {mean} = _a",
-            f"                        {m2} = {m2} + _d * (_x - _a)",
-            f"                        _v = {lo}",
-            f"                        {lo} = _x if _x < _v else _v",
-            f"                        _v = {hi}",
-            f"                        {hi} = _x if _x > _v else _v",
+            *([f"                        {m2} = {m2} + _d * (_x - _a)"] if "m2" in kept else []),
+        ]
+        lines += [
+            *(
+                ["                _w = 1.0 / (_k + 1)  # the weight of step _k in the running mean"]
+                if "mean" in kept
+                else []
+            ),
+            f"                for _q in range({n}):",
+            "                    for _j in range(_B):",
+            f"                        _x = {z('_q')}",
+            *(welford if "mean" in kept else []),
+            *(
+                [
+                    f"                        _v = {lo}",
+                    f"                        {lo} = _x if _x < _v else _v",
+                ]
+                if "min" in kept
+                else []
+            ),
+            *(
+                [
+                    f"                        _v = {hi}",
+                    f"                        {hi} = _x if _x > _v else _v",
+                ]
+                if "max" in kept
+                else []
+            ),
             f"                        _bad = ({z(f0)} < 0) & (not abs(_x) < _np.inf)",
             f"                        {z(f0)} = _k if _bad else {z(f0)}",
             f"                        {z(f0 + 1)} = _q if _bad else {z(f0 + 1)}",
@@ -569,8 +593,9 @@ def _network_driver(kernel: KernelSpec) -> list[str]:
     return lines
 
 
-def render_source(kernel: KernelSpec) -> str:
-    """The full generated numba module for ``kernel``: the kernel functions and the drivers.
+def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
+    """The full generated numba module for ``kernel``: the kernel functions and the drivers
+    (``integrate_stats`` keeping the running ``statistics``, a subset of :data:`STATISTICS`).
 
     Examples
     --------
@@ -610,7 +635,7 @@ def render_source(kernel: KernelSpec) -> str:
         re.sub(r"^def ", "@_njit(**_INLINE)\ndef ", _vector_kernel(source), flags=re.MULTILINE),
     ]
     drivers = [*_serial_driver(kernel), *vector, *_block_driver(kernel, stats=False)]
-    drivers += _block_driver(kernel, stats=True)
+    drivers += _block_driver(kernel, stats=True, kept=statistics)
     if network:
         drivers += _network_driver(kernel)
     return "\n".join([*header, body, *drivers]).rstrip() + "\n"
@@ -668,14 +693,17 @@ def _load(text: str) -> dict:
 _CACHE: dict[str, dict] = {}
 
 
-def compile_kernel(kernel: KernelSpec) -> dict:
-    """The generated module's namespace for ``kernel`` (``integrate``, ``step``, ``dfun`` ...).
+def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
+    """The generated module's namespace for ``kernel`` (``integrate``, ``step``, ``dfun`` ...;
+    ``integrate_stats`` keeping ``statistics``).
 
     Functions compile on their first call (or load from numba's disk cache).
     """
-    if kernel.key not in _CACHE:
-        _CACHE[kernel.key] = _load(render_source(kernel))
-    return _CACHE[kernel.key]
+    statistics = tuple(s for s in STATISTICS if s in statistics)
+    key = f"{kernel.key}:{','.join(statistics)}"
+    if key not in _CACHE:
+        _CACHE[key] = _load(render_source(kernel, statistics))
+    return _CACHE[key]
 
 
 def _flat(values: np.ndarray, members: int) -> np.ndarray:
@@ -729,17 +757,22 @@ def _simulate_network(plan: RunPlan) -> np.ndarray:
     return recorder.trace
 
 
-def simulate_stats(plan: RunPlan) -> dict[str, np.ndarray]:
+def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray]:
     """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel.
 
     Returns ``mean``, ``m2`` (sum of squared deviations), ``min``, ``max`` and ``final``, each
     ``(n_states, n_nodes, n_batch)``, and ``bad_row`` / ``bad_state`` per member (``-1``: finite).
+    Only the ``statistics`` asked for are computed (``m2`` needs ``mean``); the others come back
+    as their starting values (0, inf, -inf).
     """
+    unknown = set(statistics) - set(STATISTICS)
+    if unknown or ("m2" in statistics and "mean" not in statistics):
+        raise ValueError(f"statistics must be a subset of {STATISTICS} (m2 with mean)")
     if plan.network is not None:
         raise ValueError("networks keep their statistics through plan.sink")
     n_states = plan.x0.shape[0]
     members = int(np.prod(plan.batch_shape))
-    integrate = compile_kernel(plan.kernel)["integrate_stats"]
+    integrate = compile_kernel(plan.kernel, statistics)["integrate_stats"]
     X = _flat(plan.x0, members).copy()
     P, C = _flat(plan.params, members), _flat(plan.inputs, members)
     S = np.zeros((4, n_states, members))

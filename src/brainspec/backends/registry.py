@@ -1,7 +1,11 @@
 """Backends by name: ``numpy`` (reference), ``numba`` (compiled CPU loops), ``jax`` (GPU, vmap).
 
 ``"auto"`` picks numpy for small jobs (no compilation to wait for), else numba when it is
-installed, else jax, else numpy; the result's attrs say which ran.
+installed, else jax, else numpy; the result's attrs say which ran. The line between small and
+large (:data:`SMALL_JOB`) is where numba's one-off compilation (about a second, then kept in
+the disk cache for every later run of the same model structure, in any process) costs about
+what a few runs on numpy would: numpy steps a single member in Python floats at roughly a
+microsecond per state update, so a job of ``SMALL_JOB`` updates takes it a fraction of a second.
 
 Examples
 --------
@@ -25,7 +29,7 @@ __all__ = ["BACKENDS", "SMALL_JOB", "available", "get_backend"]
 
 BACKENDS = ("numpy", "numba", "jax")
 #: below this many state updates (steps x states x nodes x members), auto picks numpy
-SMALL_JOB = 2_000_000
+SMALL_JOB = 200_000
 
 
 def available() -> list[str]:

@@ -114,7 +114,7 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
             and plan.network is None
             and hasattr(engine, "simulate_stats")
         ):
-            sink.take_stats(engine.simulate_stats(plan))  # reduced inside the kernel
+            sink.take_stats(engine.simulate_stats(plan, sink.statistics))  # in the kernel
         else:
             engine.simulate(plan)
     except Exception as err:  # recorded per member, the sweep goes on

@@ -50,6 +50,14 @@ class ChunkSink:
     """
 
     @property
+    def statistics(self) -> tuple[str, ...]:
+        """The running statistics the reductions need (see ``numba.simulate_stats``)."""
+        needs = {"mean": {"mean"}, "std": {"mean", "m2"}, "min": {"min"}, "max": {"max"}}
+        needs["ptp"] = {"min", "max"}
+        wanted = set().union(*(needs.get(r, set()) for r in self.reductions))
+        return tuple(s for s in ("mean", "m2", "min", "max") if s in wanted)
+
+    @property
     def streams_statistics_only(self) -> bool:
         """True when only running statistics are needed (no trace kept)."""
         return bool(self.reductions) and self.trace is None
