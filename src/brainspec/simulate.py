@@ -160,9 +160,14 @@ def make_plan(
             raise SpecError(f"parameter '{name}' has {values.size} values for {batch} members")
         overrides[name] = values
 
-    if initial_states is None:
-        x0 = np.array([state_entry(d, s).initial_value for s in states], dtype=float)
-        x0 = np.broadcast_to(x0[:, None, None], (len(states), n_nodes, batch)).copy()
+    if initial_states is None:  # one value, or one per node
+        x0 = np.array(
+            [
+                _values(f"initial value of '{s}'", state_entry(d, s).initial_value, n_nodes)
+                for s in states
+            ]
+        )
+        x0 = np.broadcast_to(x0[:, :, None], (len(states), n_nodes, batch)).copy()
     else:
         x0 = np.broadcast_to(initial_states.T[:, None, :], (len(states), n_nodes, batch)).copy()
 

@@ -142,6 +142,25 @@ def test_node_wise_parameters_need_one_value_per_node():
         exp.run("numpy")
 
 
+def test_node_wise_initial_values():
+    from brainspec.simulate import make_plan
+
+    exp = experiment()
+    exp.dynamics.state_variables["x"].initial_value = [0.5, -1.0, 2.0]
+    x = list(exp.dynamics.state_variables).index("x")
+    assert make_plan(exp).x0[x, :, 0].tolist() == [0.5, -1.0, 2.0]
+    same = experiment()
+    same.dynamics.state_variables["x"].initial_value = [0.5, 0.5, 0.5]
+    scalar = experiment()
+    scalar.dynamics.state_variables["x"].initial_value = 0.5
+    np.testing.assert_array_equal(
+        same.run("numpy").integration.data.values, scalar.run("numpy").integration.data.values
+    )
+    exp.dynamics.state_variables["x"].initial_value = [1.0, 2.0]
+    with pytest.raises(SpecError, match="initial value of 'x' has 2 values but the network has 3"):
+        exp.run("numpy")
+
+
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_sweep_over_coupling_strength_equals_single_runs(backend):
     from brainspec.schema import Exploration, ExplorationAxis

@@ -63,8 +63,15 @@ def test_assignment_is_validated(spring):
 def test_errors_are_value_errors_naming_the_field():
     with pytest.raises(ValueError, match=r"StateVariable 'x'\.record"):
         StateVariable(name="x", record="maybe")
-    with pytest.raises(SpecError, match="unknown field"):
+    with pytest.raises(SpecError, match=r"Parameter\.units: unknown field \(did you mean 'unit'"):
         Parameter(value=1.0, units="kg")
+
+
+def test_a_misplaced_field_says_where_it_belongs():
+    from brainspec.schema import Network
+
+    with pytest.raises(SpecError, match=r"conduction_speed: not a field: .*parameters="):
+        Network(conduction_speed=3.0)
 
 
 def test_key_and_name_must_agree():

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from brainspec.analysis._system import _scalar
 from brainspec.errors import SpecError, did_you_mean
 
 __all__ = ["initial_states", "trajectories"]
@@ -31,7 +32,12 @@ def initial_states(dynamics, u_0=None, n_trials: int | None = None) -> np.ndarra
     initial values.
     """
     names = list(dynamics.state_variables)
-    base = np.array([sv.initial_value for sv in dynamics.state_variables.values()], dtype=float)
+    base = np.array(
+        [
+            _scalar("initial value of", n, sv.initial_value)
+            for n, sv in dynamics.state_variables.items()
+        ]
+    )
     if u_0 is None:
         u = base[None, :]
     elif isinstance(u_0, Mapping):

@@ -77,7 +77,14 @@ class Members:
             return None
         names = per_mode(dynamics.state_variables, dynamics.number_of_modes)
         bases = [element(s)[0] for s in names]
-        base = np.array([dynamics.state_variables[s].initial_value for s in bases], dtype=float)
+        values = [dynamics.state_variables[s].initial_value for s in bases]
+        if any(isinstance(v, list) for v in values):
+            raise SpecError(
+                "an exploration sweeps an initial value, but some state variables have one "
+                "initial value per node",
+                hint="give every state variable a single initial_value to sweep initial values",
+            )
+        base = np.array(values, dtype=float)
         out = np.tile(base, (len(np.arange(self.size)[index]), 1))
         for target in swept:  # every mode of the state starts from the swept value
             columns = [k for k, s in enumerate(bases) if s == target]

@@ -46,13 +46,14 @@ def _describe_location(loc: tuple) -> str:
     return "".join(parts)
 
 
-def spec_error_from_validation(title: str, err: ValidationError) -> SpecError:
+def spec_error_from_validation(title: str, err: ValidationError, cls=None) -> SpecError:
     """Turn a pydantic ``ValidationError`` into a :class:`SpecError` with one line per problem.
 
     A problem raised as a :class:`SpecError` inside a validator keeps its own text; one raised by
     a nested specification object is re-rooted at the outer field path. The error's
     ``problems`` attribute lists ``(field path, message)`` pairs and ``locations`` the paths,
-    for mapping onto YAML lines.
+    for mapping onto YAML lines. ``cls`` (the class validated) names the close fields of an
+    unknown one at its top level, or says where a read-only property of that name is set.
     """
     problems: list[tuple[tuple, str]] = []
     seen: set[str] = set()
@@ -79,7 +80,7 @@ def spec_error_from_validation(title: str, err: ValidationError) -> SpecError:
                     shown = shown[:57] + "..."
                 msg += f" (got {shown})"
             if item["type"] == "extra_forbidden":
-                msg = "unknown field; check its spelling"
+                msg = _unknown_field(cls, loc)
         problems.append((loc, msg))
     lines = []
     for loc, msg in problems:
@@ -89,6 +90,20 @@ def spec_error_from_validation(title: str, err: ValidationError) -> SpecError:
     error.problems = problems
     error.locations = [loc for loc, _ in problems]
     return error
+
+
+def _unknown_field(cls, loc: tuple) -> str:
+    """The message for an unknown field: did-you-mean, or where a property of its name is set."""
+    from brainspec.errors import did_you_mean
+
+    if cls is None or len(loc) != 1:
+        return "unknown field; check its spelling"
+    name = str(loc[0])
+    hint = getattr(cls, "FIELD_HINTS", {}).get(name)
+    if hint:
+        return f"not a field: {hint}"
+    close = did_you_mean(name, list(cls.model_fields))
+    return f"unknown field{close}" if close else "unknown field; check its spelling"
 
 
 class SpecModel(BaseModel):
@@ -105,13 +120,13 @@ class SpecModel(BaseModel):
         try:
             super().__init__(**data)
         except ValidationError as err:
-            raise spec_error_from_validation(self._title(data), err) from None
+            raise spec_error_from_validation(self._title(data), err, type(self)) from None
 
     def __setattr__(self, name: str, value: Any):
         try:
             super().__setattr__(name, value)
         except ValidationError as err:
-            raise spec_error_from_validation(self._title(), err) from None
+            raise spec_error_from_validation(self._title(), err, type(self)) from None
 
     @classmethod
     def model_validate(cls, obj: Any, **kwargs: Any):
@@ -120,7 +135,7 @@ class SpecModel(BaseModel):
         except ValidationError as err:
             name = obj.get("name") if isinstance(obj, dict) else None
             title = f"{cls.__name__} '{name}'" if name else cls.__name__
-            raise spec_error_from_validation(title, err) from None
+            raise spec_error_from_validation(title, err, cls) from None
 
     def _title(self, data: dict | None = None) -> str:
         name = (data or {}).get("name") if data is not None else getattr(self, "name", None)

@@ -18,7 +18,7 @@ brainspec.errors.SpecError: Network: weights must be a square matrix; got 1 x 2
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from typing import Annotated, ClassVar
 
 from pydantic import Field, model_validator
 
@@ -72,6 +72,12 @@ class Network(SpecModel):
     ``centres`` is ``n x 3``. Delays are ``rint(length / conduction_speed / dt)`` steps. Leaving
     out ``number_of_nodes`` takes it from the matrices; labels come from ``nodes``.
     """
+
+    FIELD_HINTS: ClassVar[dict[str, str]] = {
+        "conduction_speed": "the conduction speed is a network parameter, set "
+        "parameters={'conduction_speed': {'value': 3.0}} (or "
+        "network.parameters['conduction_speed'].value = 3.0)"
+    }
 
     parameters: dict[str, Parameter] = Field(default_factory=_default_network_parameters)
     nodes: list[Node] = Field(default_factory=list)

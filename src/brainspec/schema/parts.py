@@ -162,7 +162,7 @@ class StateVariable(SpecModel):
     coupling_variable: bool = False
     equation_type: Literal["differential", "difference"] = "differential"
     equation_order: Annotated[int, Field(ge=1)] = 1
-    initial_value: FiniteFloat = 0.0
+    initial_value: FiniteFloat | list[FiniteFloat] = 0.0
     domain: Range | None = None
 
     _normalise_equation = field_validator("equation", mode="before")(
