@@ -208,13 +208,11 @@ def main(out: Path) -> None:
     jr_result = jr_experiment.run()
     fig = jr_result.integration.plot(variables=["y0", "y1", "y2"])
     fig.savefig(out / "jansen_rit.png", dpi=120)
-    eeg = jr_result.integration.data.sel(variable="y1") - jr_result.integration.data.sel(
-        variable="y2"
-    )
-    late = eeg.sel(time=slice(200.0, None)).values
-    spectrum = np.abs(np.fft.rfft(late - late.mean()))
-    freqs = np.fft.rfftfreq(late.size, d=jr_experiment.integration.step_size) * 1000.0
-    print(f"Jansen-Rit dominant frequency of y1 - y2: {freqs[spectrum.argmax()]:.1f} Hz")
+    print(f"Jansen-Rit dominant frequency of y1 - y2: {dominant_hz(jr_result):.1f} Hz")
+    # TVB's defaults (v0 = 5.52 mV) oscillate at about 7 Hz, as TVB's own simulator does; the
+    # 1995 paper's values (v0 = 6 mV) give its alpha rhythm
+    jr1995 = SimulationExperiment(dynamics=Dynamics.from_db("JansenRit1995")).run()
+    print(f"JansenRit1995 (the paper's values): {dominant_hz(jr1995):.1f} Hz")
 
     section("Beyond the workshop: Jansen-Rit's bifurcation diagram in mu")
     from brainspec.schema import Continuation
@@ -234,6 +232,16 @@ def main(out: Path) -> None:
     network_section(out)
 
     print(f"\nreports and figures written to {out}/")
+
+
+def dominant_hz(result) -> float:
+    """The dominant frequency of Jansen-Rit's EEG-like output y1 - y2 after 200 ms (time in ms)."""
+    data = result.integration.data
+    eeg = (data.sel(variable="y1") - data.sel(variable="y2")).sel(time=slice(200.0, None))
+    late = eeg.values - eeg.values.mean()
+    spectrum = np.abs(np.fft.rfft(late))
+    freqs = np.fft.rfftfreq(late.size, d=float(data.time[1] - data.time[0])) * 1000.0
+    return float(freqs[spectrum.argmax()])
 
 
 def network_section(out: Path) -> None:
