@@ -158,7 +158,7 @@ def test_sweeps_over_a_scalar_parameter_and_an_initial_value():
 def test_a_per_mode_parameter_cannot_be_swept():
     exp = experiment()
     exp.explorations["g"] = Exploration(space=ExplorationAxis(parameter="g", explored_values=[1]))
-    with pytest.raises(SpecError, match="unknown parameter 'g'"):
+    with pytest.raises(SpecError, match="parameter 'g' has one value per mode"):
         exp.run("numpy")
 
 

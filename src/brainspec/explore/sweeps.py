@@ -102,6 +102,13 @@ def members_of(experiment, exploration) -> Members:
     axis_values = []
     for axis in exploration.axes:
         target = axis.target
+        if axis.parameter is not None and target not in params and target in d.parameters:
+            raise SpecError(
+                f"exploration '{exploration.name}': parameter '{target}' has one value per mode "
+                "(or a matrix of them); an axis varies one number",
+                hint="sweep a scalar parameter it is derived from, or the modes' shared ones: "
+                + ", ".join(p for p in params if p in d.parameters),
+            )
         if axis.parameter is not None and target not in params:
             raise SpecError(
                 f"exploration '{exploration.name}': unknown parameter '{target}'"
