@@ -214,3 +214,28 @@ def test_mode_mistakes_are_named(change, message):
     change(d)
     with pytest.raises(SpecError, match=message):
         d.validate()
+
+
+def test_observations_of_a_model_with_modes():
+    from brainspec.schema import Observation
+
+    exp = experiment()
+    exp.integration.duration = 2000 * DT
+    exp.observations["avg"] = Observation(kind="temporal_average", period=0.1, variables=["x"])
+    exp.observations["bold"] = Observation(imaging_modality="BOLD", period=5.0)
+    exp.observations["bold_x1"] = Observation(
+        imaging_modality="BOLD", period=5.0, expression="mode_sum(x)"
+    )
+    result = exp.run("numpy")
+    avg = result.observations["avg"].data
+    assert list(avg.coords["variable"].values) == ["x[0]", "x[1]", "x[2]"]
+    raw = result.integration.data.sel(variable="x").values[:10].mean(axis=0)
+    assert avg.dims == ("time", "variable", "node")
+    np.testing.assert_allclose(avg.values[0, :, 0], raw, rtol=1e-12)
+    # the default BOLD drive of a model with modes is the sum over the modes
+    np.testing.assert_array_equal(
+        result.observations["bold"].data.values, result.observations["bold_x1"].data.values
+    )
+    exp.observations["bad"] = Observation(imaging_modality="BOLD", period=5.0, expression="x")
+    with pytest.raises(SpecError, match="one value per mode, but the signal needs one per node"):
+        exp.run("numpy")

@@ -41,6 +41,7 @@ from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.bold import bold_signal
 from brainspec.observe.fc import functional_connectivity
 from brainspec.observe.monitors import raw, subsample, temporal_average
+from brainspec.symbolic.modes import element
 
 __all__ = ["ObservationResult", "evaluate_expression", "observe"]
 
@@ -103,10 +104,14 @@ class ObservationResult:
         return axes[0].figure
 
 
-def evaluate_expression(text: str, trace: np.ndarray, states, *, where: str = "") -> np.ndarray:
+def evaluate_expression(
+    text: str, trace: np.ndarray, states, *, where: str = "", dynamics=None
+) -> np.ndarray:
     """Evaluate ``text`` (an expression of the states) on ``trace`` ``(time, state, ...)``.
 
-    Returns an array ``(time, ...)``. Unknown names raise :class:`SpecError`.
+    Returns an array ``(time, ...)``. Unknown names raise :class:`SpecError`. For a model with
+    modes (``dynamics`` given, ``states`` its scalar form), ``text`` is written in the model's
+    names and must give one value per node, e.g. ``mode_sum(xi)``.
 
     Examples
     --------
@@ -121,13 +126,33 @@ def evaluate_expression(text: str, trace: np.ndarray, states, *, where: str = ""
     from brainspec.symbolic.parse import parse_expression
 
     states = list(states)
-    expr = parse_expression(text, known=set(states), where=where)
+    if dynamics is not None and dynamics.number_of_modes > 1:
+        expr = _mode_free(text, dynamics, where)
+    else:
+        expr = parse_expression(text, known=set(states), where=where)
     printer = KernelPrinter()
     scope = namespace()
     for i, name in enumerate(states):
         scope[printer.doprint(sympy.Symbol(name))] = trace[:, i]
     value = eval(printer.doprint(expr), scope)  # code printed from a parsed, checked expression
     return np.broadcast_to(np.asarray(value, dtype=float), trace[:, 0].shape).copy()
+
+
+def _mode_free(text: str, dynamics, where: str):
+    """``text`` in a model's names, expanded to its scalar form; it must not vary by mode."""
+    from brainspec.symbolic.modes import MODE_FUNCTIONS, mode_expressions
+    from brainspec.symbolic.parse import parse_expression
+
+    known = set(dynamics.state_variables)
+    expr = parse_expression(text, known=known, functions=MODE_FUNCTIONS, where=where)
+    per_mode = mode_expressions(dynamics, expr, where)
+    if any(e != per_mode[0] for e in per_mode):
+        first = next(iter(dynamics.state_variables))
+        raise SpecError(
+            f"{where}: '{text}' has one value per mode, but the signal needs one per node",
+            hint=f"sum or weight the modes, e.g. mode_sum({first})",
+        )
+    return per_mode[0]
 
 
 def _values(param) -> Any:
@@ -195,8 +220,11 @@ def observe(experiment, trace: np.ndarray, times: np.ndarray, dt: float, *, stat
     states = list(states)
     if trace.shape[1] != len(states):
         raise SpecError(f"the trace has {trace.shape[1]} states but the model has {len(states)}")
-    sv = experiment.dynamics.state_variables
-    interest = [s for s in states if s in sv and sv[s].variable_of_interest] or states
+    d = experiment.dynamics
+    sv = d.state_variables
+    base = {s: element(s)[0] for s in states}  # a model with modes: xi[0] -> xi
+    interest = [s for s in states if base[s] in sv and sv[base[s]].variable_of_interest]
+    interest = interest or states
     labels = list(experiment.network.labels)
     if len(labels) != trace.shape[2]:
         labels = [str(i) for i in range(trace.shape[2])]
@@ -205,7 +233,7 @@ def observe(experiment, trace: np.ndarray, times: np.ndarray, dt: float, *, stat
         raise SpecError(f"observations need time_scale 'ms' or 's', not '{scale}'")
     observations = experiment.observations
     bolds = [n for n, o in observations.items() if o.kind == "bold"]
-    ctx = _Context(trace, times, dt, states, interest, labels, scale)
+    ctx = _Context(trace, times, dt, states, interest, labels, scale, d)
     done: dict[str, ObservationResult] = {}
     for name in _order(observations):
         obs = observations[name]
@@ -246,6 +274,7 @@ class _Context:
     interest: list
     labels: list
     scale: str
+    dynamics: Any = None
 
     def _label(self, name, values, dims, times, attrs) -> xr.DataArray:
         """Wrap ``(time, [variable,] node, batch)`` values, dropping a batch of one."""
@@ -260,6 +289,11 @@ class _Context:
         return xr.DataArray(values, dims=dims, coords=coords, attrs=attrs, name=name)
 
     def series(self, name, kind, period, variables) -> xr.DataArray:
+        expanded = []
+        for var in variables:  # a state of a model with modes: all its modes (xi[0], xi[1] ...)
+            modes = [s for s in self.states if element(s)[0] == var and s != var]
+            expanded += modes if var not in self.states and modes else [var]
+        variables = expanded
         index = []
         for var in variables:
             if var not in self.states:
@@ -285,7 +319,12 @@ class _Context:
 
     def bold(self, name, obs) -> xr.DataArray:
         text = obs.expression or self.interest[0]
-        z = evaluate_expression(text, self.trace, self.states, where=f"observation '{name}'")
+        d = self.dynamics
+        if d is not None and d.number_of_modes > 1 and not obs.expression:
+            text = f"mode_sum({element(self.interest[0])[0]})"  # one drive per node
+        z = evaluate_expression(
+            text, self.trace, self.states, where=f"observation '{name}'", dynamics=d
+        )
         params = {key: _values(p) for key, p in obs.parameters.items()}
         to_ms = _TIME_IN_SECONDS[self.scale] * 1e3
         try:
