@@ -24,4 +24,14 @@ __all__ = [
     "SpecError",
     "UnitError",
     "__version__",
+    "load_result",
 ]
+
+
+def __getattr__(name: str):
+    # load_result needs xarray: imported on first use, so `import brainspec` stays light
+    if name == "load_result":
+        from brainspec.results import load_result
+
+        return load_result
+    raise AttributeError(f"module 'brainspec' has no attribute {name!r}")

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from brainspec import SimulationExperiment
+from brainspec import SimulationExperiment, load_result
 from brainspec.cli import main
-from brainspec.results import load_result
 
 
 def test_run_writes_a_result(tmp_path, spring, capsys):

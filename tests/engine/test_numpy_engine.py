@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from brainspec import Dynamics, SimulationError, SimulationExperiment, SpecError
+from brainspec import Dynamics, SimulationError, SimulationExperiment, SpecError, load_result
 from brainspec.backends import numpy as numpy_backend
-from brainspec.results import load_result
 from brainspec.schema import Noise, Range
 from brainspec.simulate import make_plan
 
