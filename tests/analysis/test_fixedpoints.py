@@ -260,3 +260,18 @@ def test_no_warnings_for_ordinary_models(damped_spring):
         fixed_points(
             model({"x": "cos(x) - y", "y": "y - 0.5"}), domain={"x": (-7, 7), "y": (-1, 1)}
         )
+
+
+def test_many_states_search_from_sobol_points():
+    """Ten states, three equilibria (x0 in -1, 0, 1; the others follow x0): too many for a grid."""
+    names = [f"x{i}" for i in range(10)]
+    equations = {"x0": "x0 - x0**3"} | {n: f"-{n} + 0.5*x0" for n in names[1:]}
+    d = Dynamics(
+        state_variables={n: {"equation": e, "domain": {"lo": -2.0, "hi": 2.0}}
+                         for n, e in equations.items()}
+    )  # fmt: skip
+    points = fixed_points(d, method="newton")
+    assert [round(p.state["x0"], 12) for p in points] == [-1.0, 0.0, 1.0]
+    for p in points:
+        assert all(p.state[n] == pytest.approx(0.5 * p.state["x0"], abs=1e-12) for n in names[1:])
+    assert [p.stability for p in points] == ["stable node", "saddle", "stable node"]

@@ -33,7 +33,7 @@ import warnings
 
 import numpy as np
 
-__all__ = ["search", "unique"]
+__all__ = ["search", "search_sampled", "unique"]
 
 #: a zero is accepted when every component is below this fraction of its size on the grid
 FTOL = 1e-9
@@ -243,4 +243,34 @@ def search(residual, jacobian, lo, hi, grid_n: int, *, max_iter: int = 100) -> l
             if accepted(sol.x[:, None])[0]:
                 found.append(sol.x)
     polished = [_polish(residual, jacobian, p, scale) for p in unique(found, width, 1e-9)]
+    return [p for p in polished if accepted(p[:, None])[0]]
+
+
+def search_sampled(residual, jacobian, lo, hi, n_starts: int, *, max_iter: int = 100, seed=0):
+    """Zeros found by Newton from ``n_starts`` scrambled Sobol points of the box (no grid, so
+    no bracketing: for many dimensions, where a grid of even 3 points per axis is too big).
+
+    Returns the polished zeros inside the box, possibly repeated (like :func:`search`).
+    """
+    from scipy.stats import qmc
+
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    d = lo.size
+    width = np.where(hi > lo, hi - lo, 1.0)
+    unit = qmc.Sobol(d, scramble=True, seed=seed).random(n_starts)
+    starts = (lo + unit * (hi - lo)).T
+    with np.errstate(all="ignore"):
+        F = residual(starts)
+    finite = np.where(np.isfinite(F), np.abs(F), -np.inf)
+    scale = np.max(finite, axis=1)
+    scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+    slack = 1e-9 * width
+
+    def accepted(z):
+        inside = np.all((z >= (lo - slack)[:, None]) & (z <= (hi + slack)[:, None]), axis=0)
+        return inside & (_scaled_residual(residual, z, scale) <= FTOL)
+
+    ends = _newton(residual, jacobian, starts, width, max_iter)
+    found = unique(ends[:, accepted(ends)].T, width, 1e-9)
+    polished = [_polish(residual, jacobian, p, scale) for p in found]
     return [p for p in polished if accepted(p[:, None])[0]]

@@ -36,7 +36,7 @@ from contextlib import contextmanager
 import numpy as np
 import sympy
 
-from brainspec.analysis._newton import search, unique
+from brainspec.analysis._newton import search, search_sampled, unique
 from brainspec.analysis._system import domain_box, fixed_values, program, setting
 from brainspec.analysis.stability import FixedPoint, classify
 from brainspec.errors import SpecError, did_you_mean
@@ -170,6 +170,12 @@ def _solve_symbolic(st, timeout: float | None, max_degree: int):
     return points, continua
 
 
+#: above this many grid starts (3**9 for the default grid), Newton starts from Sobol points
+MAX_GRID_STARTS = 10_000
+#: how many Sobol starts replace the grid in many dimensions
+SAMPLED_STARTS = 2048
+
+
 def _default_grid(d: int) -> int:
     """Grid points per dimension for the numerical search (about 2,000 starts in all)."""
     return {1: 201, 2: 41, 3: 13}.get(d, max(3, round(2000 ** (1 / d))))
@@ -203,7 +209,9 @@ def fixed_points(
         ``"auto"`` (symbolic where possible, else numerical), ``"symbolic"`` (an error when not
         possible) or ``"newton"``.
     grid_n
-        Grid points per solved state for the numerical search (default: about 2,000 starts).
+        Grid points per solved state for the numerical search (default: about 2,000 starts;
+        beyond 8 solved states, where even 3 points per state make too big a grid, Newton
+        starts from 2,048 Sobol points of the box instead, without the grid's bracketing).
     timeout
         Seconds allowed for ``sympy.solve`` (``None``: no limit).
     max_degree
@@ -296,5 +304,8 @@ def _solve(st, name, lo, hi, method, grid_n, timeout, max_degree):
             )
     if points is None:
         used = "newton"
-        points = search(st.residual, st.jacobian, lo, hi, grid_n or _default_grid(len(lo)))
+        if grid_n is None and _default_grid(len(lo)) ** len(lo) > MAX_GRID_STARTS:
+            points = search_sampled(st.residual, st.jacobian, lo, hi, SAMPLED_STARTS)
+        else:
+            points = search(st.residual, st.jacobian, lo, hi, grid_n or _default_grid(len(lo)))
     return [np.asarray(p, dtype=float) for p in points], used
