@@ -172,7 +172,7 @@ def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]
         lines += [
             f"            for _q in range({4 * n}):",
             f"                {z(f'({a0} + _q)')} = S[_q // {n}, _q % {n}, _m]",
-            f"            {z(f0)} = F[_m]",
+            f"            {z(f0)} = F[_m] if F[_m] >= 0 else _np.inf  # inf: finite so far",
             f"            {z(f0 + 1)} = G[_m]",
         ]
     lines += [
@@ -229,9 +229,10 @@ def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]
                 if "max" in kept
                 else []
             ),
-            f"                        _bad = ({z(f0)} < 0) & (not abs(_x) < _np.inf)",
-            f"                        {z(f0)} = _k if _bad else {z(f0)}",
-            f"                        {z(f0 + 1)} = _q if _bad else {z(f0 + 1)}",
+            # the first non-finite step as a running min (a select and a min: it vectorises)
+            "                        _f = _np.inf if abs(_x) < _np.inf else _k",
+            f"                        {z(f0 + 1)} = _q if _f < {z(f0)} else {z(f0 + 1)}",
+            f"                        {z(f0)} = min({z(f0)}, _f)",
         ]
     else:
         lines += [
@@ -248,7 +249,7 @@ def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]
         lines += [
             f"            for _q in range({4 * n}):",
             f"                S[_q // {n}, _q % {n}, _m0 + _j] = {z(f'({a0} + _q)')}",
-            f"            F[_m0 + _j] = int({z(f0)})",
+            f"            F[_m0 + _j] = int({z(f0)}) if {z(f0)} < _np.inf else -1",
             f"            G[_m0 + _j] = int({z(f0 + 1)})",
         ]
     doc = (
