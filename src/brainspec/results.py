@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from brainspec._version import __version__
@@ -60,14 +61,21 @@ def _label_states(experiment, plan, values: np.ndarray, leading: list[str]):
         *lead, _, n_nodes = values.shape
         values = values.reshape(*lead, len(states), modes, n_nodes).swapaxes(-1, -2)
         dims.append("mode")
-        coords["mode"] = list(range(modes))
-    coords["variable"] = states
+        coords["mode"] = pd.Index(range(modes), name="mode")
+    coords["variable"] = pd.Index(states, name="variable")
     if values.shape[len(leading) + 1] == 1:
         values = values.take(0, axis=len(leading) + 1)
         dims.remove("node")
     else:
-        coords["node"] = [n.label or str(n.id) for n in experiment.network.nodes]
+        labels = [n.label or str(n.id) for n in experiment.network.nodes]
+        coords["node"] = pd.Index(labels, name="node")
     return values, tuple(dims), coords, states
+
+
+def _time_coordinate(times: np.ndarray, units: str) -> xr.IndexVariable:
+    """The ``time`` coordinate. Given as a pandas Index, so that xarray does not import every
+    duck-array library it knows (pint, sparse, cupy) to check the values on a first run."""
+    return xr.IndexVariable("time", pd.Index(times, name="time"), attrs={"units": units})
 
 
 @dataclass
@@ -80,9 +88,7 @@ class IntegrationResult:
     def from_trace(cls, experiment, plan, trace: np.ndarray, *, backend: str) -> IntegrationResult:
         """Label a backend's ``(n_records, n_states, n_nodes, 1)`` trace."""
         d = experiment.dynamics
-        time = xr.IndexVariable(
-            "time", plan.times(), attrs={"units": experiment.integration.time_scale}
-        )
+        time = _time_coordinate(plan.times(), experiment.integration.time_scale)
         values, dims, coords, states = _label_states(experiment, plan, trace[..., 0], ["time"])
         coords["time"] = time
         noise = experiment.integration.noise
@@ -139,9 +145,7 @@ class ExplorationResult:
         else:
             inner = "time"
             times = plan.times()[exploration.subsample - 1 :: exploration.subsample]
-            inner_coord = xr.IndexVariable(
-                "time", times, attrs={"units": experiment.integration.time_scale}
-            )
+            inner_coord = _time_coordinate(times, experiment.integration.time_scale)
         data, dims, labels, states = _label_states(experiment, plan, data, [*members.dims, inner])
         coords |= labels
         coords[inner] = inner_coord
