@@ -239,3 +239,23 @@ def test_observations_of_a_model_with_modes():
     exp.observations["bad"] = Observation(imaging_modality="BOLD", period=5.0, expression="x")
     with pytest.raises(SpecError, match="one value per mode, but the signal needs one per node"):
         exp.run("numpy")
+
+
+def test_a_two_axis_reduction_with_modes_draws_a_heatmap_per_mode():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.collections import QuadMesh
+
+    exp = experiment()
+    exp.explorations["grid"] = Exploration(
+        space=[
+            ExplorationAxis(parameter="k", explored_values=[0.0, 0.5, 0.7]),
+            ExplorationAxis(state_variable="x", explored_values=[1.0, 2.0]),
+        ],
+        keep=["ptp"],
+    )
+    fig = exp.run("numpy").explorations["grid"].plot(variable="x")
+    panels = [ax for ax in fig.axes if ax.get_title()]  # the others are colour bars
+    assert [ax.get_title() for ax in panels] == [f"ptp of $x$, mode {m}" for m in range(3)]
+    assert all(isinstance(ax.collections[0], QuadMesh) for ax in panels)

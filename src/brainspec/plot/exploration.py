@@ -112,20 +112,24 @@ def _plot_reductions(result, variables, cmap, **kw):
     import matplotlib.pyplot as plt
 
     data = result.data
-    dims = _axis_dims(data)
-    reductions = list(data.coords["reduction"].values)
+    dims = [d for d in _axis_dims(data) if d != "mode"]  # a model's modes get rows of their own
+    modes = list(data.coords["mode"].values) if "mode" in data.dims else [None]
+    rows = [(red, mode) for red in data.coords["reduction"].values for mode in modes]
     fig, axes = plt.subplots(
-        len(reductions),
+        len(rows),
         len(variables),
         squeeze=False,
-        figsize=(3.6 * len(variables) + 0.6, 2.8 * len(reductions) + 0.4),
+        figsize=(3.6 * len(variables) + 0.6, 2.8 * len(rows) + 0.4),
         layout="constrained",
     )
-    for row, red in enumerate(reductions):
+    for row, (red, mode) in enumerate(rows):
         for col, name in enumerate(variables):
             ax = axes[row, col]
             values = data.sel(reduction=red, variable=name)
             title = f"{red} of {axis_label(str(name), None)}"
+            if mode is not None:
+                values = values.sel(mode=mode)
+                title += f", mode {mode}"
             if len(dims) == 2 and "node" not in values.dims:
                 y, x = dims
                 mesh = ax.pcolormesh(
