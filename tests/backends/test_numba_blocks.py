@@ -252,3 +252,23 @@ def test_run_blocks_covers_every_block_once_and_raises_errors(monkeypatch):
     with pytest.raises(ZeroDivisionError, match="block"):
         nb.run_blocks(failing, 6 * nb.BLOCK)
     assert sorted(seen) == [0, 2, 4]  # every share ran to its end first
+
+
+@pytest.mark.parametrize("name", ["ZetterbergJansen", "ReducedSetFitzHughNagumo", "KIonEx"])
+def test_blocks_of_models_with_many_arguments(name):
+    """More than 30 arguments: CPython calls through *args, which numba cannot inline, so the
+    step is called instead; the numbers must still be numpy's."""
+    from brainspec.backends import numpy as npb
+    from brainspec.models import load_model
+
+    d = load_model(name)
+    exp = SimulationExperiment(dynamics=d)
+    exp.integration.step_size = 0.001 if name == "KIonEx" else 0.01
+    exp.integration.duration = 100 * exp.integration.step_size
+    first = next(iter(d.parameters))
+    base = float(np.ravel(d.parameters[first].value)[0]) or 1.0
+    plan = make_plan(exp, parameter_values={first: base * np.linspace(0.99, 1.01, 20)})
+    source = nb.render_source(plan.kernel)
+    step = re.search(r"@_njit\(\*\*(\w+)\)\ndef _vec_step\(([^)]*)\)", source)
+    assert len(step[2].split(",")) > 30 and step[1] == "_JIT"
+    np.testing.assert_allclose(nb.simulate(plan), npb.simulate(plan), rtol=1e-9, atol=1e-12)

@@ -64,6 +64,24 @@ def _vector_kernel(source: str) -> str:
     return re.sub(r"\bexp\(", "_vexp(", text)
 
 
+#: CPython calls a function with more positional arguments than this through ``*args``
+#: (CALL_FUNCTION_EX), which numba cannot inline
+_MOST_INLINED_ARGUMENTS = 30
+
+
+def _decorate_vector_kernel(text: str) -> str:
+    """``@_njit(**_INLINE)`` on each function of the vector kernel, numba-inlined so that the
+    block loops vectorise; a function of more than :data:`_MOST_INLINED_ARGUMENTS` arguments
+    can only be called, so it gets ``@_njit(**_JIT)`` (LLVM may still inline it)."""
+
+    def decorate(match: re.Match) -> str:
+        arguments = [a for a in match["args"].split(",") if a.strip()]
+        jit = "_INLINE" if len(arguments) <= _MOST_INLINED_ARGUMENTS else "_JIT"
+        return f"@_njit(**{jit})\n{match[0]}"
+
+    return re.sub(r"^def \w+\((?P<args>[^)]*)\):", decorate, text, flags=re.MULTILINE)
+
+
 def _names(kernel: KernelSpec) -> tuple[list[str], list[str], list[str], int]:
     """Local names of the states, parameters and inputs, and the number of noisy states."""
     prog = kernel.program
@@ -391,7 +409,7 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
     vector = [
         "# -- for the block drivers: the step again, inlined, with the branch-free exp (vexp),",
         "# so that the loop over a block's members vectorises",
-        re.sub(r"^def ", "@_njit(**_INLINE)\ndef ", _vector_kernel(source), flags=re.MULTILINE),
+        _decorate_vector_kernel(_vector_kernel(source)),
     ]
     drivers = [*_serial_driver(kernel), *vector, *_block_driver(kernel, stats=False)]
     drivers += _block_driver(kernel, stats=True, kept=statistics)
