@@ -256,8 +256,8 @@ def test_run_blocks_covers_every_block_once_and_raises_errors(monkeypatch):
 
 @pytest.mark.parametrize("name", ["ZetterbergJansen", "ReducedSetFitzHughNagumo", "KIonEx"])
 def test_blocks_of_models_with_many_arguments(name):
-    """More than 30 arguments: CPython calls through *args, which numba cannot inline, so the
-    step is called instead; the numbers must still be numpy's."""
+    """More than 30 arguments: CPython would call the step through *args, which numba cannot
+    inline; the block drivers write the step out instead. The numbers must be numpy's."""
     from brainspec.backends import numpy as npb
     from brainspec.models import load_model
 
@@ -269,6 +269,6 @@ def test_blocks_of_models_with_many_arguments(name):
     base = float(np.ravel(d.parameters[first].value)[0]) or 1.0
     plan = make_plan(exp, parameter_values={first: base * np.linspace(0.99, 1.01, 20)})
     source = nb.render_source(plan.kernel)
-    step = re.search(r"@_njit\(\*\*(\w+)\)\ndef _vec_step\(([^)]*)\)", source)
-    assert len(step[2].split(",")) > 30 and step[1] == "_JIT"
+    step = re.search(r"^def step\(([^)]*)\)", source, flags=re.MULTILINE)
+    assert len(step[1].split(",")) > 30 and "_vec_step(" not in source
     np.testing.assert_allclose(nb.simulate(plan), npb.simulate(plan), rtol=1e-9, atol=1e-12)

@@ -11,7 +11,7 @@ Loop layout
     Nodes and batch members are flattened into ``M`` independent members. A batch runs in
     blocks of :data:`BLOCK` members, members innermost: a block's states, parameters and
     statistics live in one local array, row by row, and the inner loop steps every member of
-    the block with straight-line code (``step`` and ``dfun`` are inlined, and :func:`exp` has
+    the block with straight-line code (``step`` and ``dfun`` are written out, and :func:`exp` has
     no branches), which LLVM vectorises. Blocks run on a thread pool (the kernels release the
     GIL; :func:`run_blocks`), which compiles much faster than ``prange``. A run of fewer than
     :data:`SERIAL_BELOW` members calls ``integrate_serial``, one member at a time with its

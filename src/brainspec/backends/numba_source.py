@@ -2,10 +2,11 @@
 
 :func:`render_source` writes, for one :class:`~brainspec.backends.codegen.KernelSpec`, the
 module that :mod:`brainspec.backends.numba` imports and numba compiles: the kernel functions of
-:mod:`brainspec.backends.codegen`, a copy of the step for the block drivers (inlined, calling the
-branch-free :func:`~brainspec.backends.numba.vexp`), ``integrate_serial`` (one member, scalars),
-``integrate`` and ``integrate_stats`` (members innermost in blocks of :data:`BLOCK`, on threads)
-and, for networks, ``integrate_network``. Its names come from :mod:`brainspec.backends.numba`,
+:mod:`brainspec.backends.codegen`, ``integrate_serial`` (one member, scalars),
+``integrate`` and ``integrate_stats`` (members innermost in blocks of :data:`BLOCK`, on threads,
+with the step written out in the loop over a block's members and calling the branch-free
+:func:`~brainspec.backends.numba.vexp`; see :func:`_inlined_step`) and, for networks,
+``integrate_network``. Its names come from :mod:`brainspec.backends.numba`,
 which this module does not import.
 
 Examples
@@ -20,7 +21,10 @@ True
 
 from __future__ import annotations
 
+import ast
+import copy
 import hashlib
+import itertools
 import re
 from pathlib import Path
 
@@ -62,6 +66,90 @@ def _vector_kernel(source: str) -> str:
     for name in names:
         text = re.sub(rf"\b{name}\(", f"_vec_{name}(", text)
     return re.sub(r"\bexp\(", "_vexp(", text)
+
+
+class _Renamed(ast.NodeTransformer):
+    """Renames the names of ``mapping`` (the arguments and locals of an inlined function)."""
+
+    def __init__(self, mapping: dict[str, str]):
+        self.mapping = mapping
+
+    def visit_Name(self, node: ast.Name) -> ast.Name:
+        return ast.copy_location(ast.Name(self.mapping.get(node.id, node.id), node.ctx), node)
+
+    def __call__(self, node: ast.AST) -> ast.AST:
+        """A renamed copy of ``node`` (the function's own tree is left as it is)."""
+        return self.visit(copy.deepcopy(node))
+
+
+def _inlined_step(vector_source: str, arguments: list[str], results: list[str]) -> list[str]:
+    """The statements of ``_vec_step(*arguments)`` assigning ``results``, written out: its body
+    and the bodies of the kernel functions it assigns from (``_vec_dfun`` ...), each with its
+    arguments bound to fresh locals (``_i<n>_<name>``) and its locals renamed. The block loop
+    then holds straight-line code that LLVM vectorises, with no call for numba to inline (numba
+    cannot inline a call of more than 30 arguments, which CPython passes through ``*args``).
+    Calls inside expressions (user functions) stay calls.
+    """
+    functions = {
+        node.name: node
+        for node in ast.parse(vector_source).body
+        if isinstance(node, ast.FunctionDef)
+    }
+    fresh = itertools.count()
+
+    def expand(name: str, values: list[ast.expr], targets: list[str]) -> list[ast.stmt]:
+        fn = functions[name]
+        prefix = f"_i{next(fresh)}_"
+        local = [a.arg for a in fn.args.args]
+        local += [
+            n.id for n in ast.walk(fn) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)
+        ]
+        rename = _Renamed({n: prefix + n for n in local})
+        out: list[ast.stmt] = [
+            ast.Assign([ast.Name(prefix + a.arg, ast.Store())], value, lineno=0)
+            for a, value in zip(fn.args.args, values, strict=True)
+        ]
+        for node in fn.body:
+            if isinstance(node, ast.Return):
+                returned = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value]
+                out += [
+                    ast.Assign([ast.Name(t, ast.Store())], rename(v), lineno=0)
+                    for t, v in zip(targets, returned, strict=True)
+                ]
+            elif (
+                isinstance(node, ast.Assign)
+                and isinstance(node.value, ast.Call)
+                and getattr(node.value.func, "id", None) in functions
+            ):
+                (target,) = node.targets
+                names = target.elts if isinstance(target, ast.Tuple) else [target]
+                out += expand(
+                    node.value.func.id,
+                    [rename(a) for a in node.value.args],
+                    [prefix + n.id for n in names],
+                )
+            else:
+                out.append(rename(node))
+        return out
+
+    values = [ast.parse(a, mode="eval").body for a in arguments]
+    return [ast.unparse(s) for s in expand("_vec_step", values, results)]
+
+
+def _still_called(vector_source: str, code: str) -> str:
+    """The functions of ``vector_source`` that ``code`` calls, with those they call."""
+    chunks = {
+        re.match(r"def (\w+)", c)[1]: c
+        for c in re.split(r"^(?=def )", vector_source, flags=re.MULTILINE)[1:]
+    }
+    needed, todo = set(), [code]
+    while todo:
+        text = todo.pop()
+        for name, chunk in chunks.items():
+            if name not in needed and re.search(rf"\b{name}\(", text):
+                needed.add(name)
+                todo.append(chunk)
+    return "".join(chunk for name, chunk in chunks.items() if name in needed)
 
 
 #: CPython calls a function with more positional arguments than this through ``*args``
@@ -120,8 +208,11 @@ def _serial_driver(kernel: KernelSpec) -> list[str]:
     ]
 
 
-def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]:
-    """``_integrate_block`` (rows) or ``_stats_block`` (statistics), and their entry points.
+def _block_driver(
+    kernel: KernelSpec, vector_source: str, stats: bool, kept=STATISTICS
+) -> list[str]:
+    """``_integrate_block`` (rows) or ``_stats_block`` (statistics), and their entry points,
+    with the step of ``vector_source`` (see :func:`_vector_kernel`) written out in the loop.
     With ``stats``, only the statistics ``kept`` are updated at each step (the others keep the
     values they come in with), so a sweep pays for what it asks.
 
@@ -152,11 +243,7 @@ def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]
     if stats:
         legend += [f"S {a0}-{f0 - 1} (S[i, q] in row {a0} + {n} i + q)", f"F {f0}", f"G {f0 + 1}"]
     results = [f"_r{i}" for i in range(n)]
-    unpack = ", ".join(results) + ("," if n == 1 else "")
     call = [*(z(r) for r in range(w0)), "_t", "dt", *(z(w0 + r) for r in range(n_noisy))]
-    call_lines = [
-        "                    " + ", ".join(call[i : i + 4]) + "," for i in range(0, len(call), 4)
-    ]
 
     def load(array: str, first: int, count: int) -> list[str]:
         if not count:
@@ -205,11 +292,10 @@ def _block_driver(kernel: KernelSpec, stats: bool, kept=STATISTICS) -> list[str]
             "                for _j in range(_nj):",
             f"                    {z(f'({w0} + _q)')} = W[_i, _q, _m0 + _j]",
         ]
+    step = _inlined_step(vector_source, call, results)
     lines += [
-        "            for _j in range(_B):",
-        f"                {unpack} = _vec_step(",
-        *call_lines,
-        "                )",
+        "            for _j in range(_B):  # the step of every member of the block, inlined",
+        *(f"                {statement}" for statement in step),
         *(f"                {z(r)} = {res}" for r, res in enumerate(results)),
         "            if _k >= 0:",
     ]
@@ -401,18 +487,20 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
         f"_B = {BLOCK}  # members per block (brainspec.backends.numba.BLOCK)",
         "# numba caches functions defined in files only",
         '_JIT = {"cache": "__file__" in globals(), "error_model": "numpy"}',
-        '_INLINE = {**_JIT, "inline": "always"}  # into the block drivers, so that loops vectorise',
+        '_INLINE = {**_JIT, "inline": "always"}  # user functions in the block loops: they vectorise',
         "",
     ]
     source = kernel_source(kernel)
     body = re.sub(r"^def ", "@_njit(**_JIT)\ndef ", source, flags=re.MULTILINE)
+    vector_source = _vector_kernel(source)
+    blocks = _block_driver(kernel, vector_source, stats=False)
+    blocks += _block_driver(kernel, vector_source, stats=True, kept=statistics)
     vector = [
-        "# -- for the block drivers: the step again, inlined, with the branch-free exp (vexp),",
-        "# so that the loop over a block's members vectorises",
-        _decorate_vector_kernel(_vector_kernel(source)),
+        "# -- for the block drivers: the functions their written-out step still calls, with",
+        "# the branch-free exp (vexp), so that the loop over a block's members vectorises",
+        _decorate_vector_kernel(_still_called(vector_source, "\n".join(blocks))),
     ]
-    drivers = [*_serial_driver(kernel), *vector, *_block_driver(kernel, stats=False)]
-    drivers += _block_driver(kernel, stats=True, kept=statistics)
+    drivers = [*_serial_driver(kernel), *vector, *blocks]
     if network:
         drivers += _network_driver(kernel)
     return "\n".join([*header, body, *drivers]).rstrip() + "\n"
