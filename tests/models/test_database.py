@@ -25,8 +25,6 @@ STEP = {
     "Epileptor3DStefanescuMcDonald": 0.01,
 }
 
-#: a few models of every kind for the compiled backends (each compilation costs seconds)
-COMPILED_SAMPLE = ["JansenRit", "Epileptor", "HodgkinHuxley", "LogisticMap", "Kuramoto"]
 
 DOI = re.compile(r"(doi:|doi\.org/)?10\.\d{4,9}/\S+", re.IGNORECASE)
 
@@ -79,9 +77,33 @@ def test_model_runs_100_steps_numpy(name):
 
 
 @pytest.mark.parametrize("backend", [b for b in available() if b != "numpy"])
-@pytest.mark.parametrize("name", COMPILED_SAMPLE)
+@pytest.mark.parametrize("name", MODELS)
 def test_model_runs_100_steps_compiled(name, backend):
     _short_run(name, backend)
+
+
+@pytest.mark.skipif("numba" not in available(), reason="numba is not installed")
+@pytest.mark.parametrize("name", MODELS)
+def test_model_sweep_in_numba_blocks_matches_numpy(name):
+    """20 members over the first scalar parameter: numba's vectorised block drivers (and their
+    written-out step) give numpy's numbers for every model."""
+    from brainspec.backends import numba as numba_backend
+    from brainspec.backends import numpy as numpy_backend
+    from brainspec.simulate import make_plan, sweepable_parameters
+
+    exp = SimulationExperiment(dynamics=load_model(name))
+    dt = STEP.get(name, 0.01)
+    exp.integration.step_size, exp.integration.duration = dt, 100 * dt
+    first = sweepable_parameters(exp)[0]
+    base = float(np.ravel(exp.dynamics.parameters[first].value)[0])
+    values = base * np.linspace(0.99, 1.01, 20) if base else np.linspace(-0.01, 0.01, 20)
+    plan = make_plan(exp, parameter_values={first: values})
+    assert 20 >= numba_backend.SERIAL_BELOW  # the block drivers, not the serial one
+    with np.errstate(all="ignore"):
+        blocks, reference = numba_backend.simulate(plan), numpy_backend.simulate(plan)
+    np.testing.assert_array_equal(np.isfinite(blocks), np.isfinite(reference))
+    finite = np.isfinite(reference)
+    np.testing.assert_allclose(blocks[finite], reference[finite], rtol=1e-9, atol=1e-12)
 
 
 # -- the database API ------------------------------------------------------------------------
