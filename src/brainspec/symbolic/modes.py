@@ -138,11 +138,7 @@ def uses_modes(parsed: ParsedDynamics) -> bool:
         *parsed.derived_parameters.values(),
         *(body for _, body in parsed.functions.values()),
     ]
-    return any(
-        isinstance(f, AppliedUndef) and f.func.__name__ in MODE_FUNCTIONS
-        for e in exprs
-        for f in e.atoms(AppliedUndef)
-    )
+    return any(f.func.__name__ in MODE_FUNCTIONS for e in exprs for f in e.atoms(AppliedUndef))
 
 
 def expand_modes(parsed: ParsedDynamics, dynamics: Dynamics) -> ParsedDynamics:
@@ -276,10 +272,7 @@ class _Expander:
                     f"the body reads the per-mode quantity '{mode_names[0]}'",
                     "pass it as an argument: functions are applied mode by mode",
                 )
-            if self.shape(body) != _SCALAR or any(
-                isinstance(f, AppliedUndef) and f.func.__name__ in MODE_FUNCTIONS
-                for f in body.atoms(AppliedUndef)
-            ):
+            if any(f.func.__name__ in MODE_FUNCTIONS for f in body.atoms(AppliedUndef)):
                 raise self.error("dot() and mode_sum() cannot be used in functions")
         parameters: list[str] = []
         for name in p.parameters:
