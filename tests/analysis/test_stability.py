@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from brainspec import Dynamics
@@ -70,6 +70,7 @@ def _bracketing_cells(xs, ys, f):
 
 
 @settings(max_examples=25, deadline=None)
+@example(c=-2.2747960287229972e-307, half_width=10.0, grid_n=7)  # a root on a grid line
 @given(
     c=st.floats(-0.95, 0.95),
     half_width=st.floats(0.5, 12.0),

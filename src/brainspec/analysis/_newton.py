@@ -39,6 +39,8 @@ __all__ = ["search", "search_sampled", "unique"]
 FTOL = 1e-9
 #: at most this many bracketing cells are searched per level
 MAX_CELLS = 2000
+#: how far (in cell sizes) a refined cell's outer corners reach beyond it
+EDGE_SLACK = 1e-9
 #: most points one refinement evaluates (cells x (sub + 1)**d); fewer splits beyond
 MAX_REFINE_POINTS = 2_000_000
 #: bracketing cells are split in SPLIT**d parts, LEVELS times
@@ -109,6 +111,9 @@ def _refine(residual, c_lo: np.ndarray, size: np.ndarray, sub: int = 4) -> np.nd
     if sub < 2:
         return c_lo
     t = np.linspace(0.0, 1.0, sub + 1)
+    # the outer corners a hair beyond the cell: corners built as c_lo + k * size / sub round,
+    # and a zero on the cell's edge (or in the rounding gap) must stay bracketed
+    t[0], t[-1] = -EDGE_SLACK, 1.0 + EDGE_SLACK
     offsets = np.stack(np.meshgrid(*([t] * d), indexing="ij")) * size.reshape(d, *([1] * d))
     Z = c_lo.T.reshape(d, m, *([1] * d)) + offsets[:, None]
     with np.errstate(all="ignore"):
