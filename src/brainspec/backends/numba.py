@@ -50,7 +50,6 @@ import math
 import os
 import sys
 import tempfile
-import threading
 from pathlib import Path
 
 import numba
@@ -60,6 +59,7 @@ from numba import njit
 from numba.core import types
 from numba.extending import intrinsic
 
+from brainspec.backends import members as members_
 from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec
 from brainspec.backends.numba_source import BLOCK, STATISTICS, render_source
 from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
@@ -231,50 +231,12 @@ def namespace() -> dict:
 #: batches of fewer members run ``integrate_serial`` (a block would be mostly padding)
 SERIAL_BELOW = 16
 
-_POOL: dict = {}  # threads -> ThreadPoolExecutor, made on first use, dropped in forked children
-_POOL_LOCK = threading.Lock()
-
-
-def _pool(workers: int):
-    """The module's thread pool of ``workers`` threads (started as they are needed)."""
-    with _POOL_LOCK:
-        if workers not in _POOL:
-            from concurrent.futures import ThreadPoolExecutor
-
-            for old in _POOL.values():
-                old.shutdown(wait=False)
-            _POOL.clear()
-            _POOL[workers] = ThreadPoolExecutor(workers, thread_name_prefix="brainspec-numba")
-        return _POOL[workers]
-
-
-os.register_at_fork(after_in_child=_POOL.clear)  # a child has none of the parent's threads
-
 
 def run_blocks(kernel, members: int, *args) -> None:
-    """Run ``kernel(*args, b0, b1)`` over all ``ceil(members / BLOCK)`` blocks of members.
-
-    The blocks are split into at most ``numba.config.NUMBA_NUM_THREADS`` contiguous shares;
-    the calling thread runs the first and a thread pool the others (the kernels release the
-    GIL). Every share is waited for; then the first error raised by any share is raised.
-    """
+    """:func:`brainspec.backends.members.run_blocks` on ``numba.config.NUMBA_NUM_THREADS``
+    threads (the generated block drivers' entry points call it)."""
     threads = max(1, int(numba.config.NUMBA_NUM_THREADS))
-    n_blocks = -(-members // BLOCK)
-    shares = max(1, min(threads, n_blocks))
-    edges = [n_blocks * i // shares for i in range(shares + 1)]
-    if shares == 1:
-        kernel(*args, 0, n_blocks)
-        return
-    from concurrent.futures import wait
-
-    pool = _pool(threads - 1)
-    futures = [pool.submit(kernel, *args, edges[i], edges[i + 1]) for i in range(1, shares)]
-    try:
-        kernel(*args, edges[0], edges[1])
-    finally:
-        wait(futures)  # no thread may still write into the arrays when this returns
-    for future in futures:
-        future.result()
+    members_.run_blocks(kernel, members, *args, block=BLOCK, threads=threads)
 
 
 def cache_dir() -> Path:
@@ -342,11 +304,6 @@ def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
     return _CACHE[key]
 
 
-def _flat(values: np.ndarray, members: int) -> np.ndarray:
-    """``(n, n_nodes, n_batch)`` as a C-contiguous float64 ``(n, members)`` array."""
-    return np.ascontiguousarray(values, dtype=np.float64).reshape(values.shape[0], members)
-
-
 def _simulate_network(plan: RunPlan) -> np.ndarray:
     """Integrate a coupled network (or stimulated nodes) with ``integrate_network``."""
     net = plan.network
@@ -394,62 +351,14 @@ def _simulate_network(plan: RunPlan) -> np.ndarray:
 
 
 def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray]:
-    """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel.
-
-    Returns ``mean``, ``m2`` (sum of squared deviations), ``min``, ``max`` and ``final``, each
-    ``(n_states, n_nodes, n_batch)``, and ``bad_row`` / ``bad_state`` per member (``-1``: finite).
-    Only the ``statistics`` asked for are computed (``m2`` needs ``mean``); the others come back
-    as their starting values (0, inf, -inf).
-    """
-    unknown = set(statistics) - set(STATISTICS)
-    if unknown or ("m2" in statistics and "mean" not in statistics):
-        raise ValueError(f"statistics must be a subset of {STATISTICS} (m2 with mean)")
-    if plan.network is not None:
-        raise ValueError("networks keep their statistics through plan.sink")
-    n_states = plan.x0.shape[0]
-    members = int(np.prod(plan.batch_shape))
-    integrate = compile_kernel(plan.kernel, statistics)["integrate_stats"]
-    X = _flat(plan.x0, members).copy()
-    P, C = _flat(plan.params, members), _flat(plan.inputs, members)
-    S = np.zeros((4, n_states, members))
-    S[2], S[3] = np.inf, -np.inf
-    F, G = np.full(members, -1, dtype=np.int64), np.zeros(members, dtype=np.int64)
-    rng = plan.rng() if plan.sigma is not None else None
-    W = np.zeros((0, 0, members))
-    dt = float(plan.dt)
-    for start, count in time_chunks(plan):
-        if rng is not None:
-            W = noise_increments(rng, count, plan.sigma, dt)
-            W = np.ascontiguousarray(W, dtype=np.float64).reshape(count, -1, members)
-        integrate(X, P, C, W, dt, int(start), int(count), int(plan.n_transient), S, F, G)
-    shape = (n_states, *plan.batch_shape)
-    out = {k: S[i].reshape(shape) for i, k in enumerate(("mean", "m2", "min", "max"))}
-    out["final"] = X.reshape(shape)
-    out["bad_row"], out["bad_state"] = F.reshape(plan.batch_shape), G.reshape(plan.batch_shape)
-    return out
+    """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel
+    (see :func:`~brainspec.backends.members.member_statistics`)."""
+    integrate_stats = compile_kernel(plan.kernel, statistics)["integrate_stats"]
+    return members_.member_statistics(plan, integrate_stats, statistics)
 
 
 def simulate(plan: RunPlan) -> np.ndarray:
     """Integrate ``plan``; return the trace ``(n_records, n_states, n_nodes, n_batch)``."""
     if plan.network is not None:
         return _simulate_network(plan)
-    n_states = plan.x0.shape[0]
-    members = int(np.prod(plan.batch_shape))
-    integrate = compile_kernel(plan.kernel)[
-        "integrate" if members >= SERIAL_BELOW else "integrate_serial"
-    ]
-    X = _flat(plan.x0, members).copy()
-    P, C = _flat(plan.params, members), _flat(plan.inputs, members)
-    recorder = Recorder(plan)
-    rng = plan.rng() if plan.sigma is not None else None
-    W = np.zeros((0, 0, members))
-    dt = float(plan.dt)
-    for start, count in time_chunks(plan):
-        skip, out = recorder.rows(start, count)
-        if rng is not None:
-            W = noise_increments(rng, count, plan.sigma, dt)
-            W = np.ascontiguousarray(W, dtype=np.float64).reshape(count, -1, members)
-        rows = out.reshape(len(out), n_states, members)  # a view: out is C-contiguous
-        integrate(X, P, C, W, dt, int(start), int(count), int(start + skip), rows)
-        recorder.done(start, skip, out)
-    return recorder.trace
+    return members_.simulate_members(plan, compile_kernel(plan.kernel), SERIAL_BELOW)

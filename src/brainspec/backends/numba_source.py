@@ -5,7 +5,7 @@ module that :mod:`brainspec.backends.numba` imports and numba compiles: the kern
 :mod:`brainspec.backends.codegen`, ``integrate_serial`` (one member, scalars),
 ``integrate`` and ``integrate_stats`` (members innermost in blocks of :data:`BLOCK`, on threads,
 with the step written out in the loop over a block's members and calling the branch-free
-:func:`~brainspec.backends.numba.vexp`; see :func:`_inlined_step`) and, for networks,
+:func:`~brainspec.backends.numba.vexp`; see :func:`~brainspec.backends.inline.inlined_call`) and, for networks,
 ``integrate_network``. Its names come from :mod:`brainspec.backends.numba`,
 which this module does not import.
 
@@ -21,23 +21,20 @@ True
 
 from __future__ import annotations
 
-import ast
-import copy
 import hashlib
-import itertools
 import re
 from pathlib import Path
 
 import numba
 
 from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec, kernel_source
+from brainspec.backends.inline import inlined_call
+from brainspec.backends.members import STATISTICS
 
 __all__ = ["BLOCK", "STATISTICS", "render_source"]
 
 #: members per block of the block kernels (a multiple of every SIMD width)
 BLOCK = 64
-#: the running statistics ``integrate_stats`` can keep (Welford's mean and M2, min, max)
-STATISTICS = ("mean", "m2", "min", "max")
 
 
 def _backend_stamp() -> str:
@@ -66,74 +63,6 @@ def _vector_kernel(source: str) -> str:
     for name in names:
         text = re.sub(rf"\b{name}\(", f"_vec_{name}(", text)
     return re.sub(r"\bexp\(", "_vexp(", text)
-
-
-class _Renamed(ast.NodeTransformer):
-    """Renames the names of ``mapping`` (the arguments and locals of an inlined function)."""
-
-    def __init__(self, mapping: dict[str, str]):
-        self.mapping = mapping
-
-    def visit_Name(self, node: ast.Name) -> ast.Name:
-        return ast.copy_location(ast.Name(self.mapping.get(node.id, node.id), node.ctx), node)
-
-    def __call__(self, node: ast.AST) -> ast.AST:
-        """A renamed copy of ``node`` (the function's own tree is left as it is)."""
-        return self.visit(copy.deepcopy(node))
-
-
-def _inlined_step(vector_source: str, arguments: list[str], results: list[str]) -> list[str]:
-    """The statements of ``_vec_step(*arguments)`` assigning ``results``, written out: its body
-    and the bodies of the kernel functions it assigns from (``_vec_dfun`` ...), each with its
-    arguments bound to fresh locals (``_i<n>_<name>``) and its locals renamed. The block loop
-    then holds straight-line code that LLVM vectorises, with no call for numba to inline (numba
-    cannot inline a call of more than 30 arguments, which CPython passes through ``*args``).
-    Calls inside expressions (user functions) stay calls.
-    """
-    functions = {
-        node.name: node
-        for node in ast.parse(vector_source).body
-        if isinstance(node, ast.FunctionDef)
-    }
-    fresh = itertools.count()
-
-    def expand(name: str, values: list[ast.expr], targets: list[str]) -> list[ast.stmt]:
-        fn = functions[name]
-        prefix = f"_i{next(fresh)}_"
-        local = [a.arg for a in fn.args.args]
-        local += [
-            n.id for n in ast.walk(fn) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)
-        ]
-        rename = _Renamed({n: prefix + n for n in local})
-        out: list[ast.stmt] = [
-            ast.Assign([ast.Name(prefix + a.arg, ast.Store())], value, lineno=0)
-            for a, value in zip(fn.args.args, values, strict=True)
-        ]
-        for node in fn.body:
-            if isinstance(node, ast.Return):
-                returned = node.value.elts if isinstance(node.value, ast.Tuple) else [node.value]
-                out += [
-                    ast.Assign([ast.Name(t, ast.Store())], rename(v), lineno=0)
-                    for t, v in zip(targets, returned, strict=True)
-                ]
-            elif (
-                isinstance(node, ast.Assign)
-                and isinstance(node.value, ast.Call)
-                and getattr(node.value.func, "id", None) in functions
-            ):
-                (target,) = node.targets
-                names = target.elts if isinstance(target, ast.Tuple) else [target]
-                out += expand(
-                    node.value.func.id,
-                    [rename(a) for a in node.value.args],
-                    [prefix + n.id for n in names],
-                )
-            else:
-                out.append(rename(node))
-        return out
-
-    values = [ast.parse(a, mode="eval").body for a in arguments]
-    return [ast.unparse(s) for s in expand("_vec_step", values, results)]
 
 
 def _still_called(vector_source: str, code: str) -> str:
@@ -181,13 +110,13 @@ def _names(kernel: KernelSpec) -> tuple[list[str], list[str], list[str], int]:
     )
 
 
-def _serial_driver(kernel: KernelSpec) -> list[str]:
-    """``integrate_serial``: member by member, each member's state in scalars (for one member)."""
+def _serial_driver(kernel: KernelSpec, source: str) -> list[str]:
+    """``integrate_serial``: member by member, each member's state in scalars (for one member),
+    with the step of ``source`` written out (one function to compile, not three)."""
     states, params, inputs, n_noisy = _names(kernel)
     noise = [f"W[_i, {j}, _m]" for j in range(n_noisy)]
-    results = [f"_r{i}" for i in range(len(states))]
-    unpack = ", ".join(results) + ("," if len(results) == 1 else "")
-    call = ", ".join([*states, *params, *inputs, "_n * dt", "dt", *noise])
+    step = inlined_call(source, "step", [*states, *params, *inputs, "_n * dt", "dt", *noise],
+                        [f"_r{i}" for i in range(len(states))])  # fmt: skip
     return [
         "@_njit(**_JIT)",
         "def integrate_serial(X, P, C, W, dt, start, count, n_transient, out):",
@@ -198,8 +127,8 @@ def _serial_driver(kernel: KernelSpec) -> list[str]:
         *(f"        {c} = C[{i}, _m]" for i, c in enumerate(inputs)),
         "        for _i in range(count):",
         "            _n = start + _i",
-        f"            {unpack} = step({call})",
-        *(f"            {s} = float({r})" for s, r in zip(states, results, strict=True)),
+        *(f"            {statement}" for statement in step),
+        *(f"            {s} = float(_r{i})" for i, s in enumerate(states)),
         "            _k = _n - n_transient",
         "            if _k >= 0:",
         *(f"                out[_k, {i}, _m] = {s}" for i, s in enumerate(states)),
@@ -292,7 +221,7 @@ def _block_driver(
             "                for _j in range(_nj):",
             f"                    {z(f'({w0} + _q)')} = W[_i, _q, _m0 + _j]",
         ]
-    step = _inlined_step(vector_source, call, results)
+    step = inlined_call(vector_source, "_vec_step", call, results)
     lines += [
         "            for _j in range(_B):  # the step of every member of the block, inlined",
         *(f"                {statement}" for statement in step),
@@ -500,7 +429,7 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
         "# the branch-free exp (vexp), so that the loop over a block's members vectorises",
         _decorate_vector_kernel(_still_called(vector_source, "\n".join(blocks))),
     ]
-    drivers = [*_serial_driver(kernel), *vector, *blocks]
+    drivers = [*_serial_driver(kernel, source), *vector, *blocks]
     if network:
         drivers += _network_driver(kernel)
     return "\n".join([*header, body, *drivers]).rstrip() + "\n"

@@ -1,0 +1,162 @@
+"""The host side of compiled drivers over independent members (numba's and llvm's).
+
+A compiled backend provides, per kernel, drivers with one calling convention:
+
+- ``integrate_serial(X, P, C, W, dt, start, count, n_transient, out)`` and ``integrate(...)``
+  (the same, in blocks of members on threads) step every member from ``start`` for ``count``
+  steps, updating the state ``X`` (n_states, M) in place, with parameters ``P`` (n_parameters,
+  M), inputs ``C`` (n_inputs, M) and the chunk's noise increments ``W`` (count, n_noisy, M); the
+  state after step ``n >= n_transient`` goes to ``out[n - n_transient]`` (n_states, M);
+- ``integrate_stats(X, P, C, W, dt, start, count, n_transient, S, F, G)`` keeps running
+  statistics ``S`` (4, n_states, M) of the recorded steps instead, and in ``F``/``G`` the first
+  non-finite recorded step and state per member (``-1``: none).
+
+This module runs a :class:`~brainspec.integrators.plan.RunPlan` through them chunk by chunk
+(:func:`simulate_members`, :func:`member_statistics`) and splits blocks over threads
+(:func:`run_blocks`).
+
+Examples
+--------
+>>> seen = []
+>>> run_blocks(lambda tag, b0, b1: seen.extend(range(b0, b1)), 3 * 64, "tag", block=64, threads=2)
+>>> seen
+[0, 1, 2]
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+
+import numpy as np
+
+from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
+
+__all__ = ["STATISTICS", "member_statistics", "run_blocks", "simulate_members", "worker_threads"]
+
+#: the running statistics ``integrate_stats`` can keep (Welford's mean and M2, min, max)
+STATISTICS = ("mean", "m2", "min", "max")
+
+_POOL: dict = {}  # threads -> ThreadPoolExecutor, made on first use, dropped in forked children
+_POOL_LOCK = threading.Lock()
+
+
+def _pool(workers: int):
+    """The module's thread pool of ``workers`` threads (started as they are needed)."""
+    with _POOL_LOCK:
+        if workers not in _POOL:
+            from concurrent.futures import ThreadPoolExecutor
+
+            for old in _POOL.values():
+                old.shutdown(wait=False)
+            _POOL.clear()
+            _POOL[workers] = ThreadPoolExecutor(workers, thread_name_prefix="brainspec-blocks")
+        return _POOL[workers]
+
+
+os.register_at_fork(after_in_child=_POOL.clear)  # a child has none of the parent's threads
+
+
+def worker_threads() -> int:
+    """Threads for block drivers: ``$BRAINSPEC_NUM_THREADS``, else the CPUs this process may
+    use."""
+    wanted = os.environ.get("BRAINSPEC_NUM_THREADS")
+    if wanted:
+        return max(1, int(wanted))
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)  # pragma: no cover - macOS, Windows
+
+
+def run_blocks(kernel, members: int, *args, block: int, threads: int) -> None:
+    """Run ``kernel(*args, b0, b1)`` over all ``ceil(members / block)`` blocks of members.
+
+    The blocks are split into at most ``threads`` contiguous shares; the calling thread runs the
+    first and a thread pool the others (the kernels release the GIL). Every share is waited
+    for; then the first error raised by any share is raised.
+    """
+    n_blocks = -(-members // block)
+    shares = max(1, min(threads, n_blocks))
+    edges = [n_blocks * i // shares for i in range(shares + 1)]
+    if shares == 1:
+        kernel(*args, 0, n_blocks)
+        return
+    from concurrent.futures import wait
+
+    pool = _pool(threads - 1)
+    futures = [pool.submit(kernel, *args, edges[i], edges[i + 1]) for i in range(1, shares)]
+    try:
+        kernel(*args, edges[0], edges[1])
+    finally:
+        wait(futures)  # no thread may still write into the arrays when this returns
+    for future in futures:
+        future.result()
+
+
+def _flat(values: np.ndarray, members: int) -> np.ndarray:
+    """``(n, n_nodes, n_batch)`` as a C-contiguous float64 ``(n, members)`` array."""
+    return np.ascontiguousarray(values, dtype=np.float64).reshape(values.shape[0], members)
+
+
+def _noise(rng, plan: RunPlan, count: int, members: int) -> np.ndarray:
+    """The chunk's noise increments as a C-contiguous ``(count, n_noisy, members)`` array."""
+    W = noise_increments(rng, count, plan.sigma, float(plan.dt))
+    return np.ascontiguousarray(W, dtype=np.float64).reshape(count, -1, members)
+
+
+def simulate_members(plan: RunPlan, functions: dict, serial_below: int) -> np.ndarray:
+    """Integrate ``plan`` (no network) with the drivers ``functions``; the trace ``(n_records,
+    n_states, n_nodes, n_batch)``. Fewer than ``serial_below`` members run
+    ``integrate_serial``."""
+    n_states = plan.x0.shape[0]
+    members = int(np.prod(plan.batch_shape))
+    integrate = functions["integrate" if members >= serial_below else "integrate_serial"]
+    X = _flat(plan.x0, members).copy()
+    P, C = _flat(plan.params, members), _flat(plan.inputs, members)
+    recorder = Recorder(plan)
+    rng = plan.rng() if plan.sigma is not None else None
+    W = np.zeros((0, 0, members))
+    dt = float(plan.dt)
+    for start, count in time_chunks(plan):
+        skip, out = recorder.rows(start, count)
+        if rng is not None:
+            W = _noise(rng, plan, count, members)
+        rows = out.reshape(len(out), n_states, members)  # a view: out is C-contiguous
+        integrate(X, P, C, W, dt, int(start), int(count), int(start + skip), rows)
+        recorder.done(start, skip, out)
+    return recorder.trace
+
+
+def member_statistics(plan: RunPlan, integrate_stats, statistics) -> dict[str, np.ndarray]:
+    """Integrate ``plan`` (no network) keeping only running statistics of the recorded steps,
+    in the driver ``integrate_stats``.
+
+    Returns ``mean``, ``m2`` (sum of squared deviations), ``min``, ``max`` and ``final``, each
+    ``(n_states, n_nodes, n_batch)``, and ``bad_row`` / ``bad_state`` per member (``-1``: finite).
+    Only the ``statistics`` asked for are computed (``m2`` needs ``mean``); the others come back
+    as their starting values (0, inf, -inf).
+    """
+    unknown = set(statistics) - set(STATISTICS)
+    if unknown or ("m2" in statistics and "mean" not in statistics):
+        raise ValueError(f"statistics must be a subset of {STATISTICS} (m2 with mean)")
+    if plan.network is not None:
+        raise ValueError("networks keep their statistics through plan.sink")
+    n_states = plan.x0.shape[0]
+    members = int(np.prod(plan.batch_shape))
+    X = _flat(plan.x0, members).copy()
+    P, C = _flat(plan.params, members), _flat(plan.inputs, members)
+    S = np.zeros((4, n_states, members))
+    S[2], S[3] = np.inf, -np.inf
+    F, G = np.full(members, -1, dtype=np.int64), np.zeros(members, dtype=np.int64)
+    rng = plan.rng() if plan.sigma is not None else None
+    W = np.zeros((0, 0, members))
+    dt = float(plan.dt)
+    for start, count in time_chunks(plan):
+        if rng is not None:
+            W = _noise(rng, plan, count, members)
+        integrate_stats(X, P, C, W, dt, int(start), int(count), int(plan.n_transient), S, F, G)
+    shape = (n_states, *plan.batch_shape)
+    out = {k: S[i].reshape(shape) for i, k in enumerate(STATISTICS)}
+    out["final"] = X.reshape(shape)
+    out["bad_row"], out["bad_state"] = F.reshape(plan.batch_shape), G.reshape(plan.batch_shape)
+    return out
