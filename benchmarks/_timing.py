@@ -41,9 +41,11 @@ def report(name: str, ours: float, baseline: float, limit: float | None = None) 
 def cold_caches():
     """Forget every compiled and lowered form, so the next run parses, lowers and compiles.
 
-    The first run in the process also pays numba's one-off initialisation (about 0.4 s).
+    The first run in the process also pays its backend's one-off initialisation (numba's is
+    about 0.5 s, llvm's a few milliseconds).
     """
     from brainspec import simulate
+    from brainspec.backends import llvm
     from brainspec.backends import numba as nb
     from brainspec.symbolic import model
 
@@ -52,5 +54,6 @@ def cold_caches():
     model._parse_cached.cache_clear()
     model._scalar_cached.cache_clear()
     nb._CACHE.clear()
+    llvm._CACHE.clear()
     for name in [m for m in sys.modules if m.startswith("brainspec_numba_")]:
         del sys.modules[name]

@@ -5,10 +5,10 @@ Baselines, run in this process:
 - a hand-written numba loop of the same arithmetic (the limit a compiled kernel can reach).
 
 Targets (issue 3): first run (compile included, empty kernel caches; brainspec, its backends and
-xarray already imported) at most 1/2 of the numpy loop; a repeated run at most 1/20 of it. The
-first backend to compile pays numba's one-off initialisation in the process (auto, here).
-"auto" picks numba for this size (numpy, stepping one member in Python floats, below 2e5 state
-updates).
+xarray already imported) at most 1/2 of the numpy loop; a repeated run at most 1/20 of it. A
+backend's first run in the process pays its one-off initialisation (numba's about 0.5 s; auto
+pays llvm's). "auto" picks llvm for this size (numpy, stepping one member in Python floats,
+below 2e5 state updates).
 """
 
 from __future__ import annotations
@@ -94,12 +94,13 @@ if __name__ == "__main__":
     import xarray  # imports are not part of a run
 
     import brainspec.backends.jax
+    import brainspec.backends.llvm
     import brainspec.backends.numba  # noqa: F401
 
     baseline = best_of(numpy_loop, repeat=1)
     reference = numpy_loop()
     xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
-    for backend in ("auto", "numpy", "numba", "jax"):
+    for backend in ("auto", "llvm", "numpy", "numba", "jax"):
         cold_caches()
         exp = experiment()
         start = time.perf_counter()
@@ -112,15 +113,18 @@ if __name__ == "__main__":
     hand = hand_numba()
     hand()
     hand_time = best_of(hand, repeat=3)
-    exp = experiment()
-    exp.run("numba")
-    warm = best_of(lambda: exp.run("numba"), repeat=3)
-    report("JR 100k steps, numba repeated run vs a hand-written numba loop", warm, hand_time)
-    from brainspec.backends import numba as nb
+    from brainspec.backends.registry import get_backend
     from brainspec.simulate import make_plan
 
-    plan = make_plan(exp)
-    kernel_only = best_of(lambda: nb.simulate(plan), repeat=3)
-    report(
-        "JR 100k steps, numba kernel alone vs the hand-written numba loop", kernel_only, hand_time
-    )
+    for backend in ("llvm", "numba"):
+        exp = experiment()
+        exp.run(backend)
+        warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=3)
+        report(f"JR 100k steps, {backend} repeated run vs a hand-written numba loop", warm, hand_time)
+        plan, engine = make_plan(exp), get_backend(backend)
+        kernel_only = best_of(lambda plan=plan, engine=engine: engine.simulate(plan), repeat=3)
+        report(
+            f"JR 100k steps, {backend} kernel alone vs the hand-written numba loop",
+            kernel_only,
+            hand_time,
+        )

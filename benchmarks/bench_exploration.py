@@ -94,13 +94,14 @@ if __name__ == "__main__":
     import xarray
 
     import brainspec.backends.jax
+    import brainspec.backends.llvm
     import brainspec.backends.numba  # noqa: F401 - imports are not part of a run
 
     xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
     baseline = best_of(numpy_sweep, repeat=1)
     expected = numpy_sweep()
-    for backend in ("auto", "numba", "jax"):
-        cold_caches()  # the first to compile pays numba's one-off initialisation (auto)
+    for backend in ("auto", "llvm", "numba", "jax"):
+        cold_caches()  # a backend's first run pays its one-off initialisation (numba's: 0.5 s)
         exp = jr_sweep()
         start = time.perf_counter()
         got = exp.run(backend).explorations["mu"].data.sel(reduction="ptp").values
@@ -110,12 +111,13 @@ if __name__ == "__main__":
         report(f"JR 1000 mu x 10k steps, {backend} first run vs numpy", first, baseline, 0.5)
         report(f"JR 1000 mu x 10k steps, {backend} repeated run vs numpy", warm, baseline, 1 / 7)
     members, steps = 100_000, 1000
-    exp = spring_sweep(members, steps)
-    exp.run("numba")
-    ours = best_of(lambda: exp.run("numba"), repeat=2)
     hand = hand_numba_spring(members, steps)
     hand()
     hand_time = best_of(hand, repeat=2)
-    rate = members * steps / ours
-    print(f"spring sweep, 10^5 members x {steps} steps on numba: {rate / 1e6:.1f} M member-steps/s")
-    report("spring 10^5 members, numba sweep vs hand-written parallel numba loop", ours, hand_time)
+    for backend in ("llvm", "numba"):
+        exp = spring_sweep(members, steps)
+        exp.run(backend)
+        ours = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
+        rate = members * steps / ours
+        print(f"spring sweep, 10^5 members x {steps} steps on {backend}: {rate / 1e6:.1f} M member-steps/s")
+        report(f"spring 10^5 members, {backend} sweep vs hand-written parallel numba loop", ours, hand_time)

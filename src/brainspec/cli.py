@@ -85,7 +85,7 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="run an experiment (or a model with default settings)")
     p.add_argument("file")
     p.add_argument("--output", "-o", help="write the result here (.nc or .zarr)")
-    p.add_argument("--backend", "-b", default="auto", help="auto, numpy, numba or jax")
+    p.add_argument("--backend", "-b", default="auto", help="auto, numpy, numba, jax or llvm")
     p.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,

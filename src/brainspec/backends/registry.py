@@ -1,11 +1,14 @@
-"""Backends by name: ``numpy`` (reference), ``numba`` (compiled CPU loops), ``jax`` (GPU, vmap).
+"""Backends by name: ``numpy`` (reference), ``numba`` (compiled CPU loops, networks included),
+``jax`` (GPU, vmap) and ``llvm`` (the same loops compiled straight with llvmlite, in tens of
+milliseconds; single nodes and batches, no networks).
 
-``"auto"`` picks numpy for small jobs (no compilation to wait for), else numba when it is
-installed, else jax, else numpy; the result's attrs say which ran. The line between small and
-large (:data:`SMALL_JOB`) is where numba's one-off compilation (about a second, then kept in
-the disk cache for every later run of the same model structure, in any process) costs about
-what a few runs on numpy would: numpy steps a single member in Python floats at roughly a
-microsecond per state update, so a job of ``SMALL_JOB`` updates takes it a fraction of a second.
+``"auto"`` picks numpy for small jobs (no compilation to wait for); else, for single nodes and
+batches of them, llvm when llvmlite is installed, and for networks (and where llvmlite is
+missing) numba, else jax, else numpy. The result's attrs say which ran. The line between small
+and large (:data:`SMALL_JOB`) is where a compilation costs about what a run on numpy would:
+numpy steps a single member in Python floats at roughly a microsecond per state update, so a
+job of ``SMALL_JOB`` updates takes it a fraction of a second, about what llvm takes to compile
+(numba takes about a second, then keeps the kernel in its disk cache).
 
 Examples
 --------
@@ -15,7 +18,7 @@ Examples
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown backend 'fortran'
-  hint: choose one of auto, numpy, numba, jax
+  hint: choose one of auto, numpy, numba, jax, llvm
 """
 
 from __future__ import annotations
@@ -27,14 +30,16 @@ from brainspec.errors import SpecError
 
 __all__ = ["BACKENDS", "SMALL_JOB", "available", "get_backend"]
 
-BACKENDS = ("numpy", "numba", "jax")
+BACKENDS = ("numpy", "numba", "jax", "llvm")
+#: the library each backend needs
+_LIBRARIES = {"numpy": "numpy", "numba": "numba", "jax": "jax", "llvm": "llvmlite"}
 #: below this many state updates (steps x states x nodes x members), auto picks numpy
 SMALL_JOB = 200_000
 
 
 def available() -> list[str]:
     """The backends whose libraries are installed."""
-    return ["numpy"] + [b for b in BACKENDS[1:] if importlib.util.find_spec(b) is not None]
+    return [b for b in BACKENDS if importlib.util.find_spec(_LIBRARIES[b]) is not None]
 
 
 def get_backend(name: str = "auto", *, plan=None, adaptive: str | None = None):
@@ -49,7 +54,9 @@ def get_backend(name: str = "auto", *, plan=None, adaptive: str | None = None):
         elif adaptive or work < SMALL_JOB:
             key = "numpy"
         else:
-            key = next((b for b in ("numba", "jax") if b in installed), "numpy")
+            single = plan is None or (plan.network is None and not plan.kernel.stimuli)
+            order = ("llvm", "numba", "jax") if single else ("numba", "jax")
+            key = next((b for b in order if b in installed), "numpy")
     if key not in BACKENDS:
         raise SpecError(
             f"unknown backend '{name}'", hint="choose one of auto, " + ", ".join(BACKENDS)

@@ -11,7 +11,7 @@ name: Decay
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown render format 'html'
-  hint: choose one of yaml, markdown, latex, numpy, numba, jax
+  hint: choose one of yaml, markdown, latex, numpy, numba, jax, llvm
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from brainspec.errors import SpecError
 
 __all__ = ["FORMATS", "render"]
 
-FORMATS = ("yaml", "markdown", "latex", "numpy", "numba", "jax")
+FORMATS = ("yaml", "markdown", "latex", "numpy", "numba", "jax", "llvm")
 
 
 def render(spec, format: str = "yaml") -> str:
@@ -38,7 +38,7 @@ def render(spec, format: str = "yaml") -> str:
         from brainspec.render.latex import equations_latex
 
         return equations_latex(spec)
-    if fmt in ("numpy", "numba", "jax"):
+    if fmt in ("numpy", "numba", "jax", "llvm"):
         return kernel_text(spec, fmt)
     raise SpecError(f"unknown render format '{format}'", hint="choose one of " + ", ".join(FORMATS))
 

@@ -229,7 +229,7 @@ class SimulationExperiment(SpecModel):
     def run(self, backend: str = "auto", **options):
         """Run the experiment; returns a :class:`~brainspec.results.ExperimentResult`.
 
-        ``backend`` is ``"auto"`` (default), ``"numpy"``, ``"numba"`` or ``"jax"``.
+        ``backend`` is ``"auto"`` (default), ``"numpy"``, ``"numba"``, ``"jax"`` or ``"llvm"``.
         ``keep_nonfinite=True`` returns a diverging run instead of raising SimulationError.
 
         Examples

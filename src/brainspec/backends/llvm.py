@@ -1,0 +1,190 @@
+"""The llvm backend: the generated kernel compiled straight to machine code with llvmlite.
+
+numba spends about a second on the first compile of a model (its one-off initialisation in a
+process, then type inference and lowering of every statement); this backend writes the LLVM IR
+of the drivers itself (:mod:`brainspec.backends.llvm_source`) and hands it to LLVM, the same
+optimiser and code generator numba uses, so a model compiles in tens of milliseconds and runs
+at numba's speed. It runs single nodes and batches of members (parameter sweeps); networks
+and stimuli run on numba. ``auto`` picks it where it applies (see
+:mod:`brainspec.backends.registry`).
+
+- Members of a batch run in blocks of :data:`BLOCK`, members innermost, vectorised, on a thread
+  pool (:func:`~brainspec.backends.members.run_blocks`, ``$BRAINSPEC_NUM_THREADS`` threads,
+  default every CPU the process may use); fewer than :data:`SERIAL_BELOW` members run one at a
+  time. The host loop, noise and recording are :mod:`brainspec.backends.members`', shared with
+  numba, so a seed gives the numpy backend's numbers.
+- Compiled modules are kept in memory by ``kernel.key`` and the statistics kept.
+- The code is compiled for the host's CPU (its vector width), optimised at level 3, without
+  fast-math: IEEE arithmetic in the generated order, as on the other backends.
+
+Examples
+--------
+>>> from brainspec import Dynamics, SimulationExperiment
+>>> from brainspec.simulate import make_plan
+>>> d = Dynamics(state_variables={"x": {"equation": "-x", "initial_value": 1.0}})
+>>> exp = SimulationExperiment(dynamics=d)
+>>> exp.integration.step_size, exp.integration.duration = 0.1, 1.0
+>>> round(float(simulate(make_plan(exp))[-1, 0, 0, 0]), 6)  # Heun: 0.905**10
+0.368541
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import threading
+
+import numpy as np
+from llvmlite import binding as llvm
+
+from brainspec.backends import members as members_
+from brainspec.backends.codegen import KernelSpec
+from brainspec.backends.llvm_source import BLOCK, DRIVERS, LIBM, render_module
+from brainspec.backends.members import STATISTICS
+from brainspec.integrators.plan import RunPlan
+
+__all__ = ["BLOCK", "ENTRY_POINTS", "NAME", "SERIAL_BELOW", "compile_kernel", "render_source",
+           "simulate", "simulate_stats"]  # fmt: skip
+
+NAME = "llvm"
+#: batches of fewer members run ``integrate_serial`` (a block would be mostly padding)
+SERIAL_BELOW = 16
+
+_LOCK = threading.RLock()
+_READY: list = []  # holds True once LLVM is initialised and knows libm
+_CACHE: dict[str, dict] = {}  # kernel key and statistics -> its entry points
+
+
+def _target_machine():
+    """A target machine for the host's CPU (its features, its vector width); the first call
+    also registers libm's functions with LLVM. Each engine takes ownership of its machine and
+    deletes it with itself, so every compilation gets a new one."""
+    if not _READY:
+        llvm.initialize_native_target()
+        llvm.initialize_native_asmprinter()
+        libm = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
+        for name in LIBM:
+            llvm.add_symbol(name, ctypes.cast(getattr(libm, name), ctypes.c_void_p).value)
+        _READY.append(True)
+    target = llvm.Target.from_triple(llvm.get_process_triple())
+    return target.create_target_machine(
+        cpu=llvm.get_host_cpu_name(),
+        features=llvm.get_host_cpu_features().flatten(),
+        opt=3,
+        jit=True,
+    )
+
+
+_DRIVER_TYPE = ctypes.CFUNCTYPE(
+    None, *[ctypes.c_void_p] * 5, ctypes.c_int64, ctypes.c_double,
+    *[ctypes.c_int64] * 3, *[ctypes.c_void_p] * 2, ctypes.c_int64, ctypes.c_int64,
+)  # fmt: skip
+
+
+def _compile(module_text: str, driver: str):
+    """The driver ``driver`` of the IR ``module_text``, optimised and compiled, as a ctypes
+    function (ctypes releases the GIL while it runs)."""
+    machine = _target_machine()
+    module = llvm.parse_assembly(module_text)
+    module.triple, module.data_layout = machine.triple, str(machine.target_data)
+    module.verify()
+    tuning = llvm.create_pipeline_tuning_options(speed_level=3)
+    tuning.loop_vectorization = tuning.slp_vectorization = True
+    passes = llvm.create_pass_builder(machine, tuning)
+    passes.getModulePassManager().run(module, passes)
+    engine = llvm.create_mcjit_compiler(module, machine)
+    engine.finalize_object()
+    function = _DRIVER_TYPE(engine.get_function_address(driver))
+    function.engine = engine  # the machine code lives as long as its engine
+    return function
+
+
+def _pointer(array: np.ndarray) -> int | None:
+    """The address of ``array``'s data, checked: the drivers index raw memory."""
+    if not array.flags.c_contiguous or array.dtype not in (np.float64, np.int64):
+        raise TypeError(f"llvm drivers take C-contiguous float64 or int64 arrays, not {array.dtype}")
+    return array.ctypes.data if array.size else None
+
+
+_NONE = np.zeros(0, dtype=np.int64)
+
+#: entry point (see :mod:`brainspec.backends.members`) -> the driver it calls
+ENTRY_POINTS = {
+    "integrate_serial": "integrate_serial",
+    "integrate": "integrate_block",
+    "integrate_stats": "stats_block",
+}
+
+
+class _Kernel(dict):
+    """The entry points of one kernel (``integrate_serial``, ``integrate``,
+    ``integrate_stats``), each compiled on its first use (a model compiles only the drivers
+    its runs need)."""
+
+    def __init__(self, kernel: KernelSpec, statistics: tuple[str, ...]):
+        super().__init__()
+        self.kernel, self.statistics = kernel, statistics
+
+    def __missing__(self, name: str):
+        if name not in ENTRY_POINTS:
+            raise KeyError(f"{name!r}; the llvm backend's entry points are {list(ENTRY_POINTS)}")
+        driver = ENTRY_POINTS[name]
+        with _LOCK:
+            text = render_source(self.kernel, (driver,), self.statistics)
+            function = _compile(text, driver)
+
+        def call(X, P, C, W, dt, start, count, n_transient, out, F=_NONE, G=_NONE, b0=0, b1=0):
+            function(_pointer(X), _pointer(P), _pointer(C), _pointer(W), _pointer(out),
+                     X.shape[1], dt, start, count, n_transient, _pointer(F), _pointer(G), b0, b1)  # fmt: skip
+
+        if driver == "integrate_serial":
+
+            def entry(X, P, C, W, dt, start, count, n_transient, out):
+                call(X, P, C, W, dt, start, count, n_transient, out, b1=X.shape[1])
+
+        else:
+
+            def entry(X, P, C, W, dt, start, count, n_transient, *out):
+                members_.run_blocks(
+                    lambda b0, b1: call(X, P, C, W, dt, start, count, n_transient, *out,
+                                        b0=b0, b1=b1),
+                    X.shape[1], block=BLOCK, threads=members_.worker_threads(),
+                )  # fmt: skip
+
+        entry.driver = function
+        self[name] = entry
+        return entry
+
+
+def render_source(kernel: KernelSpec, drivers=DRIVERS, statistics=STATISTICS) -> str:
+    """The LLVM IR of ``kernel``'s ``drivers``, before optimisation (what ``render("llvm")``
+    shows)."""
+    prog = kernel.program
+    header = (
+        f"; brainspec llvm kernel: program {prog.name}, method {kernel.method}, noise "
+        f"{kernel.noise} (generated by brainspec.backends.llvm; do not edit)\n"
+    )
+    return header + str(render_module(kernel, drivers, statistics))
+
+
+def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> _Kernel:
+    """The entry points of ``kernel`` (``integrate_stats`` keeping ``statistics``), kept in
+    memory and compiled as they are first used; see :mod:`brainspec.backends.members`."""
+    statistics = tuple(s for s in STATISTICS if s in statistics)
+    key = f"{kernel.key}:{','.join(statistics)}"
+    with _LOCK:
+        if key not in _CACHE:
+            _CACHE[key] = _Kernel(kernel, statistics)
+        return _CACHE[key]
+
+
+def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray]:
+    """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel
+    (see :func:`~brainspec.backends.members.member_statistics`)."""
+    integrate_stats = compile_kernel(plan.kernel, statistics)["integrate_stats"]
+    return members_.member_statistics(plan, integrate_stats, statistics)
+
+
+def simulate(plan: RunPlan) -> np.ndarray:
+    """Integrate ``plan``; return the trace ``(n_records, n_states, n_nodes, n_batch)``."""
+    return members_.simulate_members(plan, compile_kernel(plan.kernel), SERIAL_BELOW)

@@ -1,0 +1,412 @@
+"""The LLVM IR of the llvm backend: the generated kernel source compiled to drivers.
+
+:func:`render_module` turns the kernel source of :mod:`brainspec.backends.codegen` (the text
+every backend runs) into one LLVM module. The step is written out
+(:func:`~brainspec.backends.inline.inlined_statements`) and each of its statements, a small
+subset of Python (arithmetic, comparisons, calls of the backend namespace and of user
+functions), becomes straight-line IR; no Python type inference is involved, which is why this
+backend compiles in tens of milliseconds where numba takes about a second.
+
+The module defines three drivers with one signature (see :mod:`brainspec.backends.members` for
+the layouts)::
+
+    void integrate_serial / integrate_block / stats_block(
+        double* X, double* P, double* C, double* W, double* out_or_S, i64 M, double dt,
+        i64 start, i64 count, i64 n_transient, i64* F, i64* G, i64 b0, i64 b1)
+
+``integrate_serial`` steps members ``b0 .. b1 - 1`` one at a time with libm's ``exp``;
+``integrate_block`` and ``stats_block`` step blocks ``b0 .. b1 - 1`` of :data:`BLOCK` members,
+members innermost in a local array of rows (``Z[row * BLOCK + j]``: states, parameters,
+inputs, noise increments, and for statistics Welford's mean and M2, min, max, the first
+non-finite step and its state), calling the branch-free exp (:func:`_define_vexp`, the same
+arithmetic as :func:`brainspec.backends.numba.vexp`) so that LLVM vectorises the loop over a
+block's members. The last block is padded with copies of its last member, never written out.
+
+Semantics are numpy's: IEEE division (inf and nan, no exceptions), ``minimum``/``maximum``
+propagate nan, ``mod`` is the floored remainder, ``sign``/``heaviside`` give nan for nan.
+
+Examples
+--------
+>>> from brainspec import Dynamics
+>>> from brainspec.lower import lower
+>>> from brainspec.backends.codegen import KernelSpec
+>>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
+>>> text = str(render_module(KernelSpec(lower(d), "Euler")))
+>>> [name in text for name in ("@integrate_serial", "@integrate_block", "@stats_block")]
+[True, True, True]
+"""
+
+from __future__ import annotations
+
+import ast
+import contextlib
+import math
+
+from llvmlite import ir
+
+from brainspec.backends.codegen import KernelSpec, kernel_source
+from brainspec.backends.inline import inlined_statements
+from brainspec.backends.members import STATISTICS
+from brainspec.errors import SpecError
+
+__all__ = ["BLOCK", "DRIVERS", "LIBM", "render_module"]
+
+#: members per block of the block drivers (a multiple of every SIMD width)
+BLOCK = 64
+#: the drivers of the module, in the order they are defined
+DRIVERS = ("integrate_serial", "integrate_block", "stats_block")
+
+F64, I64, I32, I1 = ir.DoubleType(), ir.IntType(64), ir.IntType(32), ir.IntType(1)
+
+#: namespace functions that are libm calls, by their C names
+_LIBM_CALLS = {
+    "tan": "tan", "tanh": "tanh", "sinh": "sinh", "cosh": "cosh", "arcsin": "asin",
+    "arccos": "acos", "arctan": "atan", "arctan2": "atan2", "erf": "erf", "erfc": "erfc",
+}  # fmt: skip
+#: namespace functions that are LLVM intrinsics
+_INTRINSICS = {
+    "log": "llvm.log.f64", "sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64",
+    "cos": "llvm.cos.f64", "floor": "llvm.floor.f64", "ceil": "llvm.ceil.f64",
+    "abs_": "llvm.fabs.f64",
+}  # fmt: skip
+#: the C functions compiled code may call (intrinsics may become libm calls too)
+LIBM = (*_LIBM_CALLS.values(), "exp", "log", "sin", "cos", "pow", "fmod", "floor", "ceil")
+
+_COMPARISONS = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "=="}
+_ARITHMETIC = {ast.Add: "fadd", ast.Sub: "fsub", ast.Mult: "fmul", ast.Div: "fdiv"}
+
+
+def _f(value: float) -> ir.Constant:
+    return ir.Constant(F64, value)
+
+
+def _i(value: int) -> ir.Constant:
+    return ir.Constant(I64, value)
+
+
+def _declare(module: ir.Module, name: str, args) -> ir.Function:
+    """The function ``name`` of ``module`` (declared on first use)."""
+    if name in module.globals:
+        return module.globals[name]
+    return ir.Function(module, ir.FunctionType(F64, args), name)
+
+
+class _Expressions:
+    """Emits the IR of kernel-source expressions at ``builder``'s position.
+
+    Values are ``double`` or, for comparisons and logic, ``i1``; each is converted where the
+    other is needed (``True`` is 1.0; a number is true when it is not 0, nan included).
+    ``functions`` maps user function names to their (arguments, body expression); their calls
+    are written out. With ``vector``, ``exp`` is the branch-free ``_vexp``.
+    """
+
+    def __init__(self, module: ir.Module, builder: ir.IRBuilder, functions: dict, vector: bool):
+        self.module, self.b, self.functions, self.vector = module, builder, functions, vector
+
+    def number(self, value):
+        return self.b.uitofp(value, F64) if value.type == I1 else value
+
+    def truth(self, value):
+        return value if value.type == I1 else self.b.fcmp_unordered("!=", value, _f(0.0))
+
+    def call(self, name: str, *args):
+        return self.b.call(_declare(self.module, name, [F64] * len(args)), args)
+
+    def emit(self, node: ast.expr, env: dict):
+        """The value of ``node`` with the names of ``env`` bound."""
+        b = self.b
+        if isinstance(node, ast.Constant) and isinstance(node.value, bool):
+            return ir.Constant(I1, int(node.value))
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+            return _f(float(node.value))
+        if isinstance(node, ast.Name):
+            if node.id in env:
+                return env[node.id]
+            if node.id in ("pi", "nan"):
+                return _f(math.pi if node.id == "pi" else math.nan)
+        elif isinstance(node, ast.BinOp) and type(node.op) in _ARITHMETIC:
+            left, right = (self.number(self.emit(n, env)) for n in (node.left, node.right))
+            return getattr(b, _ARITHMETIC[type(node.op)])(left, right)
+        elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
+            return self._power(self.number(self.emit(node.left, env)), node.right, env)
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            return b.fneg(self.number(self.emit(node.operand, env)))
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.UAdd):
+            return self.number(self.emit(node.operand, env))
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
+            return b.not_(self.truth(self.emit(node.operand, env)))
+        elif isinstance(node, ast.Compare) and len(node.ops) == 1:
+            left, right = (self.number(self.emit(n, env)) for n in (node.left, node.comparators[0]))
+            if isinstance(node.ops[0], ast.NotEq):
+                return b.fcmp_unordered("!=", left, right)
+            if type(node.ops[0]) in _COMPARISONS:
+                return b.fcmp_ordered(_COMPARISONS[type(node.ops[0])], left, right)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and not node.keywords:
+            args = [self.emit(a, env) for a in node.args]
+            if node.func.id in self.functions:
+                names, body = self.functions[node.func.id]
+                return self.emit(body, dict(zip(names, map(self.number, args), strict=True)))
+            value = self._namespace(node.func.id, args)
+            if value is not None:
+                return value
+        raise SpecError(
+            f"the llvm backend cannot compile '{ast.unparse(node)}'",
+            hint="run this model with backend='numba' or 'numpy'",
+        )
+
+    def _power(self, base, exponent: ast.expr, env: dict):
+        """``base ** exponent``: a product for the integer constants numpy squares, ``powi``
+        for other integer constants, else ``pow``."""
+        with contextlib.suppress(ValueError, TypeError, SyntaxError):
+            n = ast.literal_eval(exponent)
+            if isinstance(n, (int, float)) and float(n).is_integer() and abs(n) < 2**31:
+                if n == 2:
+                    return self.b.fmul(base, base)
+                powi = _declare(self.module, "llvm.powi.f64.i32", [F64, I32])
+                return self.b.call(powi, [base, ir.Constant(I32, int(n))])
+        return self.call("llvm.pow.f64", base, self.number(self.emit(exponent, env)))
+
+    def _namespace(self, name: str, args: list):
+        """A call of the backend namespace (``None`` for a name it does not have)."""
+        b = self.b
+        if name == "where":
+            cond, yes, no = args
+            if not (yes.type == no.type == I1):
+                yes, no = self.number(yes), self.number(no)
+            return b.select(self.truth(cond), yes, no)
+        if name in ("logical_and", "logical_or"):
+            left, right = map(self.truth, args)
+            return b.and_(left, right) if name == "logical_and" else b.or_(left, right)
+        if name == "logical_not":
+            return b.not_(self.truth(args[0]))
+        x = [self.number(a) for a in args]
+        if name == "exp":
+            return self.call("_vexp" if self.vector else "llvm.exp.f64", *x)
+        if name in _INTRINSICS:
+            return self.call(_INTRINSICS[name], *x)
+        if name in _LIBM_CALLS:
+            return self.call(_LIBM_CALLS[name], *x)
+        if name in ("minimum", "maximum"):  # nan if either is nan
+            a, c = x
+            keep = b.fcmp_ordered("<=" if name == "minimum" else ">=", a, c)
+            return b.select(b.or_(b.fcmp_unordered("uno", a, a), keep), a, c)
+        if name == "sign":
+            (v,) = x
+            return self._select_sign(v, _f(-1.0), _f(0.0), _f(1.0))
+        if name == "heaviside":
+            v, h0 = x
+            return self._select_sign(v, _f(0.0), h0, _f(1.0))
+        if name == "mod":
+            return self._mod(*x)
+        return None
+
+    def _select_sign(self, v, below, at, above):
+        """``below`` for v < 0, ``at`` for 0, ``above`` for v > 0, nan for nan."""
+        b = self.b
+        value = b.select(b.fcmp_ordered("==", v, _f(0.0)), at, _f(math.nan))
+        value = b.select(b.fcmp_ordered(">", v, _f(0.0)), above, value)
+        return b.select(b.fcmp_ordered("<", v, _f(0.0)), below, value)
+
+    def _mod(self, a, c):
+        """numpy's ``mod``: the remainder with the sign of the divisor (0 takes its sign)."""
+        b = self.b
+        rem = b.frem(a, c)
+        differ = b.xor(b.fcmp_ordered("<", c, _f(0.0)), b.fcmp_ordered("<", rem, _f(0.0)))
+        shift = b.and_(b.fcmp_unordered("!=", rem, _f(0.0)), differ)
+        rem = b.select(shift, b.fadd(rem, c), rem)
+        zero = self.call("llvm.copysign.f64", _f(0.0), c)
+        return b.select(b.fcmp_ordered("==", rem, _f(0.0)), zero, rem)
+
+
+# -- the branch-free exp -------------------------------------------------------------------------
+_INV_LN2 = 1.44269504088896338700e00
+_LN2_HI, _LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10
+_SHIFT = 6755399441055744.0  # 1.5 * 2**52
+_P = (1.66666666666666019037e-01, -2.77777777770155933842e-03, 6.61375632143793436117e-05,
+      -1.65339022054652515390e-06, 4.13813679705723846039e-08)  # fmt: skip
+
+
+def _define_vexp(module: ir.Module) -> None:
+    """``_vexp``: numba's :func:`~brainspec.backends.numba.vexp` (Cody-Waite reduction and
+    fdlibm's Remez constants, within 1 ulp), operation for operation, inlined where it is called
+    so that loops calling it vectorise."""
+    fn = ir.Function(module, ir.FunctionType(F64, [F64]), "_vexp")
+    fn.linkage = "internal"
+    fn.attributes.add("alwaysinline")
+    b = ir.IRBuilder(fn.append_basic_block())
+    (x,) = fn.args
+    xc = b.select(b.fcmp_ordered("<", x, _f(710.0)), x, _f(710.0))
+    xc = b.select(b.fcmp_ordered(">", xc, _f(-746.0)), xc, _f(-746.0))
+    shifted = b.fadd(b.fmul(xc, _f(_INV_LN2)), _f(_SHIFT))
+    kf = b.fsub(shifted, _f(_SHIFT))
+    k = b.sub(b.bitcast(shifted, I64), b.bitcast(_f(_SHIFT), I64))
+    hi = b.fsub(xc, b.fmul(kf, _f(_LN2_HI)))
+    lo = b.fmul(kf, _f(_LN2_LO))
+    r = b.fsub(hi, lo)
+    rr = b.fmul(r, r)
+    poly = _f(_P[4])
+    for coefficient in reversed(_P[:4]):
+        poly = b.fadd(_f(coefficient), b.fmul(rr, poly))
+    c = b.fsub(r, b.fmul(rr, poly))
+    y = b.fsub(_f(1.0), b.fsub(b.fsub(lo, b.fdiv(b.fmul(r, c), b.fsub(_f(2.0), c))), hi))
+    half = b.ashr(k, _i(1))
+    first = b.bitcast(b.shl(b.add(half, _i(1023)), _i(52)), F64)
+    second = b.bitcast(b.shl(b.add(b.sub(k, half), _i(1023)), _i(52)), F64)
+    result = b.fmul(b.fmul(y, first), second)
+    b.ret(b.select(b.fcmp_ordered("==", x, x), result, b.fadd(x, x)))
+
+
+# -- the drivers ----------------------------------------------------------------------------------
+@contextlib.contextmanager
+def _loop(b: ir.IRBuilder, start, stop):
+    """``for i in range(start, stop)``: yields ``i`` with the builder inside the body."""
+    before = b.block
+    head, body, done = (b.append_basic_block(n) for n in ("head", "body", "done"))
+    b.branch(head)
+    b.position_at_end(head)
+    i = b.phi(I64)
+    i.add_incoming(start, before)
+    b.cbranch(b.icmp_signed("<", i, stop), body, done)
+    b.position_at_end(body)
+    yield i
+    i.add_incoming(b.add(i, _i(1)), b.block)
+    b.branch(head)
+    b.position_at_end(done)
+
+
+def _user_functions(source: str) -> dict:
+    """The one-expression functions of the kernel source: name -> (arguments, expression)."""
+    return {
+        node.name: ([a.arg for a in node.args.args], node.body[0].value)
+        for node in ast.parse(source).body
+        if isinstance(node, ast.FunctionDef)
+        and len(node.body) == 1
+        and isinstance(node.body[0], ast.Return)
+    }
+
+
+def _driver(module, name, kernel: KernelSpec, source: str, lanes: int, kept) -> None:
+    """Define the driver ``name`` (see the module docstring): ``lanes`` members per block
+    (1: ``integrate_serial``), running statistics ``kept`` (``None``: record the trace)."""
+    prog = kernel.program
+    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
+    n_w = len(kernel.noise_states)
+    w0 = n + n_p + n_c  # first noise row
+    a0 = w0 + n_w  # with statistics: mean rows, then M2, min, max; then F and G
+    f0 = a0 + 4 * n
+    stats = kept is not None
+    n_rows = f0 + 2 if stats else a0
+    ptr, iptr = F64.as_pointer(), I64.as_pointer()
+    signature = [ptr] * 5 + [I64, F64, I64, I64, I64, iptr, iptr, I64, I64]
+    fn = ir.Function(module, ir.FunctionType(ir.VoidType(), signature), name)
+    X, P, C, W, out, M, dt, start, count, n_transient, Fp, Gp, b0, b1 = fn.args
+    for arg in (X, P, C, W, out, Fp, Gp):
+        arg.add_attribute("noalias")
+    b = ir.IRBuilder(fn.append_basic_block("entry"))
+    Z = b.alloca(F64, size=n_rows * lanes, name="Z")
+    emit = _Expressions(module, b, _user_functions(source), vector=lanes > 1)
+    arguments = [f"_z{r}" for r in range(w0)] + ["_t", "_dt"] + [f"_z{w0 + q}" for q in range(n_w)]
+    step = inlined_statements(source, "step", arguments, [f"_r{q}" for q in range(n)])
+
+    def z(row: int, j):
+        return b.gep(Z, [b.add(_i(row * lanes), j)])
+
+    def at(array, row, m):  # array[row, m] of an (rows, M) array
+        return b.gep(array, [b.add(b.mul(row if isinstance(row, ir.Value) else _i(row), M), m)])
+
+    def record_step(j, k):
+        """The statistics of lane ``j`` after recorded step ``k``."""
+        w = b.fdiv(_f(1.0), b.sitofp(b.add(k, _i(1)), F64))
+        for q in range(n):
+            x = b.load(z(q, j))
+            if "mean" in kept:
+                mean = b.load(z(a0 + q, j))
+                d = b.fsub(x, mean)
+                avg = b.fadd(mean, b.fmul(d, w))
+                b.store(avg, z(a0 + q, j))
+                if "m2" in kept:
+                    m2 = z(a0 + n + q, j)
+                    b.store(b.fadd(b.load(m2), b.fmul(d, b.fsub(x, avg))), m2)
+            for stat, row, op in (("min", a0 + 2 * n + q, "<"), ("max", a0 + 3 * n + q, ">")):
+                if stat in kept:
+                    v = b.load(z(row, j))
+                    b.store(b.select(b.fcmp_ordered(op, x, v), x, v), z(row, j))
+            finite = b.fcmp_ordered("<", emit.call("llvm.fabs.f64", x), _f(math.inf))
+            f = b.select(finite, _f(math.inf), b.sitofp(k, F64))
+            first = b.load(z(f0, j))
+            earlier = b.fcmp_ordered("<", f, first)
+            b.store(b.select(earlier, _f(float(q)), b.load(z(f0 + 1, j))), z(f0 + 1, j))
+            b.store(b.select(earlier, f, first), z(f0, j))
+
+    with _loop(b, b0, b1) as block:
+        m0 = b.mul(block, _i(lanes))
+        left = b.sub(M, m0)
+        nj = b.select(b.icmp_signed("<", left, _i(lanes)), left, _i(lanes))
+        with _loop(b, _i(0), _i(lanes)) as j:  # load the block (padded with its last member)
+            m = b.add(m0, b.select(b.icmp_signed("<", j, nj), j, b.sub(nj, _i(1))))
+            for array, first, rows in ((X, 0, n), (P, n, n_p), (C, n + n_p, n_c)):
+                for r in range(rows):
+                    b.store(b.load(at(array, r, m)), z(first + r, j))
+            if stats:
+                for r in range(4 * n):
+                    b.store(b.load(at(out, r, m)), z(a0 + r, j))
+                bad = b.load(b.gep(Fp, [m]))
+                seen = b.select(b.icmp_signed(">=", bad, _i(0)), b.sitofp(bad, F64), _f(math.inf))
+                b.store(seen, z(f0, j))
+                b.store(b.sitofp(b.load(b.gep(Gp, [m])), F64), z(f0 + 1, j))
+        with _loop(b, _i(0), count) as i:
+            step_n = b.add(start, i)
+            t = b.fmul(b.sitofp(step_n, F64), dt)
+            k = b.sub(step_n, n_transient)
+            for q in range(n_w):
+                with _loop(b, _i(0), nj) as j:
+                    row = b.add(b.mul(i, _i(n_w)), _i(q))
+                    b.store(b.load(at(W, row, b.add(m0, j))), z(w0 + q, j))
+            with _loop(b, _i(0), _i(lanes)) as j:  # the step of every member of the block
+                env = {f"_z{r}": b.load(z(r, j)) for r in range(a0)} | {"_t": t, "_dt": dt}
+                for statement in step:
+                    (target,) = statement.targets
+                    env[target.id] = emit.emit(statement.value, env)
+                for q in range(n):
+                    b.store(emit.number(env[f"_r{q}"]), z(q, j))
+            with b.if_then(b.icmp_signed(">=", k, _i(0))):
+                if stats:
+                    with _loop(b, _i(0), _i(lanes)) as j:
+                        record_step(j, k)
+                else:
+                    with _loop(b, _i(0), nj) as j:
+                        for q in range(n):
+                            row = b.add(b.mul(k, _i(n)), _i(q))
+                            b.store(b.load(z(q, j)), at(out, row, b.add(m0, j)))
+        with _loop(b, _i(0), nj) as j:  # write the block back
+            m = b.add(m0, j)
+            for q in range(n):
+                b.store(b.load(z(q, j)), at(X, q, m))
+            if stats:
+                for r in range(4 * n):
+                    b.store(b.load(z(a0 + r, j)), at(out, r, m))
+                bad = b.load(z(f0, j))
+                kept_bad = b.fcmp_ordered("<", bad, _f(math.inf))
+                b.store(b.select(kept_bad, b.fptosi(bad, I64), _i(-1)), b.gep(Fp, [m]))
+                b.store(b.fptosi(b.load(z(f0 + 1, j)), I64), b.gep(Gp, [m]))
+    b.ret_void()
+
+
+def render_module(kernel: KernelSpec, drivers=DRIVERS, statistics=STATISTICS) -> ir.Module:
+    """The LLVM module of ``kernel``'s ``drivers`` (``stats_block`` keeping ``statistics``)."""
+    if kernel.coupling is not None or kernel.stimuli:
+        raise SpecError(
+            "the llvm backend runs single nodes and batches of them, not networks or stimuli",
+            hint="run networks with backend='numba' (or 'auto', which picks it)",
+        )
+    source = kernel_source(kernel)
+    module = ir.Module(name=f"brainspec {kernel.program.name} {kernel.method} {kernel.noise}")
+    kept = tuple(s for s in STATISTICS if s in statistics)
+    if drivers != ("integrate_serial",):
+        _define_vexp(module)
+    for name in drivers:
+        if name not in DRIVERS:
+            raise ValueError(f"unknown driver {name!r}; the drivers are {DRIVERS}")
+        lanes = 1 if name == "integrate_serial" else BLOCK
+        _driver(module, name, kernel, source, lanes, kept if name == "stats_block" else None)
+    return module
