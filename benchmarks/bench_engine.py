@@ -120,7 +120,9 @@ if __name__ == "__main__":
         exp = experiment()
         exp.run(backend)
         warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=3)
-        report(f"JR 100k steps, {backend} repeated run vs a hand-written numba loop", warm, hand_time)
+        report(
+            f"JR 100k steps, {backend} repeated run vs a hand-written numba loop", warm, hand_time
+        )
         plan, engine = make_plan(exp), get_backend(backend)
         kernel_only = best_of(lambda plan=plan, engine=engine: engine.simulate(plan), repeat=3)
         report(

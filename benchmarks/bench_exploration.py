@@ -119,5 +119,11 @@ if __name__ == "__main__":
         exp.run(backend)
         ours = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
         rate = members * steps / ours
-        print(f"spring sweep, 10^5 members x {steps} steps on {backend}: {rate / 1e6:.1f} M member-steps/s")
-        report(f"spring 10^5 members, {backend} sweep vs hand-written parallel numba loop", ours, hand_time)
+        print(
+            f"spring sweep, 10^5 members x {steps} steps on {backend}: {rate / 1e6:.1f} M member-steps/s"
+        )
+        report(
+            f"spring 10^5 members, {backend} sweep vs hand-written parallel numba loop",
+            ours,
+            hand_time,
+        )

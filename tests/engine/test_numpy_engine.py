@@ -248,7 +248,7 @@ def test_render_numpy_source(spring):
     assert "dv = -k*x/m" in text or "dv = -(k*x)/m" in text or "dv = -k*x*(1.0/m)" in text
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba", "jax"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "jax", "llvm"])
 def test_progress_bar_counts_every_step(spring, backend, capsys):
     exp = workshop_experiment(spring, duration=5000.0)
     data = exp.run(backend, progress=True).integration.data
@@ -274,3 +274,18 @@ def test_second_run_with_new_values_does_not_compile_again(spring):
     assert len(nb._CACHE) == compiled
     integrate = nb.compile_kernel(make_plan(exp).kernel)["integrate_serial"]
     assert len(integrate.signatures) == 1
+
+
+def test_second_llvm_run_with_new_values_does_not_compile_again(spring):
+    from brainspec.backends import llvm
+
+    exp = workshop_experiment(spring)
+    first = exp.run("llvm").integration.data
+    kernels = dict(llvm._CACHE)
+    integrate = llvm.compile_kernel(make_plan(exp).kernel)["integrate_serial"]
+    exp.dynamics.parameters["k"].value = 4e-4
+    exp.dynamics.state_variables["x"].initial_value = 1.0
+    second = exp.run("llvm").integration.data
+    assert llvm._CACHE == kernels
+    assert llvm.compile_kernel(make_plan(exp).kernel)["integrate_serial"] is integrate
+    assert float(second[0, 0]) != float(first[0, 0])  # the new values are used

@@ -82,15 +82,17 @@ def test_model_runs_100_steps_compiled(name, backend):
     _short_run(name, backend)
 
 
-@pytest.mark.skipif("numba" not in available(), reason="numba is not installed")
+@pytest.mark.parametrize("backend", [b for b in ("numba", "llvm") if b in available()])
 @pytest.mark.parametrize("name", MODELS)
-def test_model_sweep_in_numba_blocks_matches_numpy(name):
-    """20 members over the first scalar parameter: numba's vectorised block drivers (and their
-    written-out step) give numpy's numbers for every model."""
-    from brainspec.backends import numba as numba_backend
+def test_model_sweep_in_compiled_blocks_matches_numpy(name, backend):
+    """20 members over the first scalar parameter: the vectorised block drivers of numba and
+    llvm (and their written-out step) give numpy's numbers for every model."""
+    import importlib
+
     from brainspec.backends import numpy as numpy_backend
     from brainspec.simulate import make_plan, sweepable_parameters
 
+    engine = importlib.import_module(f"brainspec.backends.{backend}")
     exp = SimulationExperiment(dynamics=load_model(name))
     dt = STEP.get(name, 0.01)
     exp.integration.step_size, exp.integration.duration = dt, 100 * dt
@@ -98,9 +100,9 @@ def test_model_sweep_in_numba_blocks_matches_numpy(name):
     base = float(np.ravel(exp.dynamics.parameters[first].value)[0])
     values = base * np.linspace(0.99, 1.01, 20) if base else np.linspace(-0.01, 0.01, 20)
     plan = make_plan(exp, parameter_values={first: values})
-    assert 20 >= numba_backend.SERIAL_BELOW  # the block drivers, not the serial one
+    assert 20 >= engine.SERIAL_BELOW  # the block drivers, not the serial one
     with np.errstate(all="ignore"):
-        blocks, reference = numba_backend.simulate(plan), numpy_backend.simulate(plan)
+        blocks, reference = engine.simulate(plan), numpy_backend.simulate(plan)
     np.testing.assert_array_equal(np.isfinite(blocks), np.isfinite(reference))
     finite = np.isfinite(reference)
     np.testing.assert_allclose(blocks[finite], reference[finite], rtol=1e-9, atol=1e-12)

@@ -96,13 +96,16 @@ def _compile(module_text: str, driver: str):
     engine.finalize_object()
     function = _DRIVER_TYPE(engine.get_function_address(driver))
     function.engine = engine  # the machine code lives as long as its engine
+    function.module = module  # the optimised IR (str() shows it)
     return function
 
 
 def _pointer(array: np.ndarray) -> int | None:
     """The address of ``array``'s data, checked: the drivers index raw memory."""
     if not array.flags.c_contiguous or array.dtype not in (np.float64, np.int64):
-        raise TypeError(f"llvm drivers take C-contiguous float64 or int64 arrays, not {array.dtype}")
+        raise TypeError(
+            f"llvm drivers take C-contiguous float64 or int64 arrays, not {array.dtype}"
+        )
     return array.ctypes.data if array.size else None
 
 

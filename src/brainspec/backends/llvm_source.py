@@ -32,7 +32,7 @@ Examples
 >>> from brainspec.backends.codegen import KernelSpec
 >>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
 >>> text = str(render_module(KernelSpec(lower(d), "Euler")))
->>> [name in text for name in ("@integrate_serial", "@integrate_block", "@stats_block")]
+>>> [f'define void @"{name}"' in text for name in DRIVERS]
 [True, True, True]
 """
 

@@ -19,7 +19,7 @@ Examples
 --------
 >>> seen = []
 >>> run_blocks(lambda tag, b0, b1: seen.extend(range(b0, b1)), 3 * 64, "tag", block=64, threads=2)
->>> seen
+>>> sorted(seen)
 [0, 1, 2]
 """
 

@@ -1,4 +1,5 @@
-"""The numba backend's block drivers (members innermost, on threads) and its branch-free exp."""
+"""The block drivers of the compiled backends (members innermost, on threads) and numba's
+branch-free exp."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import pytest
 
 import brainspec.backends.numba as nb
 from brainspec import Dynamics, SimulationExperiment
+from brainspec.integrators.plan import time_chunks
 from brainspec.schema import Noise
 from brainspec.simulate import make_plan
 
@@ -120,13 +122,13 @@ def small_chunks(monkeypatch):
 
 
 @pytest.mark.parametrize("members", [130, 64, 16])
-def test_block_driver_matches_the_serial_driver(members, small_chunks, monkeypatch):
+def test_block_driver_matches_the_serial_driver(members, small_chunks, monkeypatch, engine):
     plan = probe_plan(members)
     assert plan.kernel.noise == "additive" and plan.kernel.clamp
-    assert 1 < len(list(nb.time_chunks(plan))) and plan.n_transient > 0
-    blocks = nb.simulate(plan)
-    monkeypatch.setattr(nb, "SERIAL_BELOW", 10**9)  # integrate_serial for every batch
-    serial = nb.simulate(plan)
+    assert 1 < len(list(time_chunks(plan))) and plan.n_transient > 0
+    blocks = engine.simulate(plan)
+    monkeypatch.setattr(engine, "SERIAL_BELOW", 10**9)  # integrate_serial for every batch
+    serial = engine.simulate(plan)
     assert blocks.shape == serial.shape == (plan.n_steps - plan.n_transient, 2, 1, members)
     np.testing.assert_allclose(blocks, serial, rtol=1e-13, atol=1e-15)
     x = blocks[:, 0]
@@ -135,27 +137,27 @@ def test_block_driver_matches_the_serial_driver(members, small_chunks, monkeypat
 
 
 @pytest.mark.parametrize("method", ["Euler", "RK4"])
-def test_every_namespace_function_in_blocks(method, monkeypatch):
-    from test_numba import KITCHEN_SINK
+def test_every_namespace_function_in_blocks(method, monkeypatch, engine):
+    from test_compiled import KITCHEN_SINK
 
     plan = probe_plan(
         20, noise=False, transient=0.0, dynamics=KITCHEN_SINK, method=method, swept="mu"
     )
-    blocks = nb.simulate(plan)
-    monkeypatch.setattr(nb, "SERIAL_BELOW", 10**9)
-    np.testing.assert_allclose(blocks, nb.simulate(plan), rtol=1e-12, atol=1e-12)
+    blocks = engine.simulate(plan)
+    monkeypatch.setattr(engine, "SERIAL_BELOW", 10**9)
+    np.testing.assert_allclose(blocks, engine.simulate(plan), rtol=1e-12, atol=1e-12)
     assert np.isfinite(blocks).all() and np.ptp(blocks[-1, 0, 0]) > 0.1
 
 
-def test_multiplicative_noise_in_blocks(monkeypatch):
+def test_multiplicative_noise_in_blocks(monkeypatch, engine):
     exp = SimulationExperiment(dynamics=PROBE)
     exp.integration.step_size, exp.integration.duration = 0.05, 10.0
     exp.integration.noise = Noise(intensity=0.1, expression="x", seed=5)
     plan = make_plan(exp, parameter_values={"a": np.linspace(0.5, 3.0, 40)})
     assert plan.kernel.noise == "multiplicative"
-    blocks = nb.simulate(plan)
-    monkeypatch.setattr(nb, "SERIAL_BELOW", 10**9)
-    np.testing.assert_allclose(blocks, nb.simulate(plan), rtol=1e-13, atol=1e-15)
+    blocks = engine.simulate(plan)
+    monkeypatch.setattr(engine, "SERIAL_BELOW", 10**9)
+    np.testing.assert_allclose(blocks, engine.simulate(plan), rtol=1e-13, atol=1e-15)
 
 
 def test_block_driver_is_vectorised():
@@ -187,31 +189,32 @@ def _trace_stats(trace: np.ndarray) -> dict[str, np.ndarray]:
     return stats
 
 
-def test_stats_driver_matches_reductions_of_the_trace(small_chunks):
+def test_stats_driver_matches_reductions_of_the_trace(small_chunks, engine):
     plan = probe_plan(130)
-    got, want = nb.simulate_stats(plan), _trace_stats(nb.simulate(plan))
+    got, want = engine.simulate_stats(plan), _trace_stats(engine.simulate(plan))
     for key in ("mean", "m2", "min", "max", "final"):
         np.testing.assert_allclose(got[key], want[key], rtol=1e-12, atol=1e-12, err_msg=key)
     assert (got["bad_row"] == -1).all() and (got["bad_state"] == 0).all()
 
 
 @pytest.mark.parametrize("kept", [("min", "max"), ("mean",), ("mean", "m2")])
-def test_stats_driver_keeps_only_what_is_asked(kept):
+def test_stats_driver_keeps_only_what_is_asked(kept, engine):
     plan = probe_plan(70)
-    got, want = nb.simulate_stats(plan, kept), _trace_stats(nb.simulate(plan))
+    got, want = engine.simulate_stats(plan, kept), _trace_stats(engine.simulate(plan))
     start = {"mean": 0.0, "m2": 0.0, "min": np.inf, "max": -np.inf}
     for key in ("mean", "m2", "min", "max", "final"):
         if key in kept or key == "final":
             np.testing.assert_allclose(got[key], want[key], rtol=1e-12, atol=1e-12, err_msg=key)
         else:
             assert (got[key] == start[key]).all(), key
-    source = nb.render_source(plan.kernel, kept)
-    assert ("_lo" in source or "< _v" in source) == ("min" in kept)
+    if engine is nb:  # numba's module has only the statistics asked for
+        source = nb.render_source(plan.kernel, kept)
+        assert ("_lo" in source or "< _v" in source) == ("min" in kept)
     with pytest.raises(ValueError, match="m2 with mean"):
-        nb.simulate_stats(plan, ("m2",))
+        engine.simulate_stats(plan, ("m2",))
 
 
-def test_stats_driver_notes_the_first_non_finite_step(small_chunks):
+def test_stats_driver_notes_the_first_non_finite_step(small_chunks, engine):
     blowup = Dynamics(
         name="BlowUp",
         state_variables={
@@ -221,7 +224,7 @@ def test_stats_driver_notes_the_first_non_finite_step(small_chunks):
         parameters={"a": {"value": 1.0}},
     )
     plan = probe_plan(70, noise=False, transient=0.25, dynamics=blowup)
-    got, want = nb.simulate_stats(plan), _trace_stats(nb.simulate(plan))
+    got, want = engine.simulate_stats(plan), _trace_stats(engine.simulate(plan))
     rows = got["bad_row"][0]
     assert (rows >= 0).sum() > 10 and (rows == -1).sum() > 10  # some blow up, others do not
     np.testing.assert_array_equal(rows, want["bad_row"])
@@ -255,7 +258,7 @@ def test_run_blocks_covers_every_block_once_and_raises_errors(monkeypatch):
 
 
 @pytest.mark.parametrize("name", ["ZetterbergJansen", "ReducedSetFitzHughNagumo", "KIonEx"])
-def test_blocks_of_models_with_many_arguments(name):
+def test_blocks_of_models_with_many_arguments(name, engine):
     """More than 30 arguments: CPython would call the step through *args, which numba cannot
     inline; the block drivers write the step out instead. The numbers must be numpy's."""
     from brainspec.backends import numpy as npb
@@ -271,4 +274,4 @@ def test_blocks_of_models_with_many_arguments(name):
     source = nb.render_source(plan.kernel)
     step = re.search(r"^def step\(([^)]*)\)", source, flags=re.MULTILINE)
     assert len(step[1].split(",")) > 30 and "_vec_step(" not in source
-    np.testing.assert_allclose(nb.simulate(plan), npb.simulate(plan), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(engine.simulate(plan), npb.simulate(plan), rtol=1e-9, atol=1e-12)

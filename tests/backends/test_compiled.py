@@ -1,4 +1,5 @@
-"""The numba backend against the numpy reference and analytic values."""
+"""The compiled backends (numba, llvm) against the numpy reference and analytic values; numba's
+module cache."""
 
 from __future__ import annotations
 
@@ -38,9 +39,9 @@ def experiment(dynamics, *, dt=1.0, duration=900.0, method="Heun", noise=None, t
     return exp
 
 
-def both(plan):
-    """(numba trace, numpy trace) of ``plan``."""
-    return nb.simulate(plan), ref.simulate(plan)
+def both(engine, plan):
+    """(``engine``'s trace, numpy's trace) of ``plan``."""
+    return engine.simulate(plan), ref.simulate(plan)
 
 
 def columns(plan, trace, *names):
@@ -50,9 +51,9 @@ def columns(plan, trace, *names):
 
 
 # -- the workshop spring -------------------------------------------------------------------------
-def test_workshop_spring(spring):
+def test_workshop_spring(spring, engine):
     plan = make_plan(experiment(spring))
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     assert fast.shape == slow.shape == (900, 2, 1, 1)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     xv = columns(plan, fast, "x", "v")
@@ -62,17 +63,17 @@ def test_workshop_spring(spring):
     assert float(xv[:, 0].max() - xv[:, 0].min()) == pytest.approx(3.99999049204372, abs=1e-10)
 
 
-def test_run_through_the_registry(spring):
-    data = experiment(spring).run("numba").integration.data
-    assert data.attrs["backend"] == "numba"
+def test_run_through_the_registry(spring, engine):
+    data = experiment(spring).run(engine.NAME).integration.data
+    assert data.attrs["backend"] == engine.NAME
     assert data.shape == (900, 2)
     assert float(data.sel(variable="x")[0]) == pytest.approx(1.9999, abs=1e-12)
 
 
-def test_batch_of_parameters_and_initial_states(spring):
+def test_batch_of_parameters_and_initial_states(spring, engine):
     exp = experiment(spring)
     plan = make_plan(exp, parameter_values={"m": np.array([0.5, 1.0, 2.0])})
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     assert fast.shape == (900, 2, 1, 3)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     assert not np.allclose(fast[..., 0], fast[..., 2])  # members really differ
@@ -82,48 +83,48 @@ def test_batch_of_parameters_and_initial_states(spring):
         :, [states.index("x"), states.index("v")]
     ]
     plan = make_plan(exp, initial_states=starts)
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     assert np.all(fast[:, :, 0, 3] == 0.0)  # the spring at rest stays there
-    np.testing.assert_allclose(fast[..., 0], nb.simulate(make_plan(exp))[..., 0], **TIGHT)
+    np.testing.assert_allclose(fast[..., 0], engine.simulate(make_plan(exp))[..., 0], **TIGHT)
 
 
-def test_transient_rows_are_dropped(spring):
-    full = nb.simulate(make_plan(experiment(spring)))
+def test_transient_rows_are_dropped(spring, engine):
+    full = engine.simulate(make_plan(experiment(spring)))
     plan = make_plan(experiment(spring, transient=100.0))
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     assert fast.shape == (800, 2, 1, 1)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     np.testing.assert_array_equal(fast, full[100:])
 
 
 # -- noise ---------------------------------------------------------------------------------------
-def test_additive_noise_matches_numpy_and_the_seed(spring):
+def test_additive_noise_matches_numpy_and_the_seed(spring, engine):
     plan = make_plan(experiment(spring, noise=Noise(intensity=0.01, seed=42)))
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
-    np.testing.assert_array_equal(fast, nb.simulate(plan))  # reproducible
-    other = nb.simulate(make_plan(experiment(spring, noise=Noise(intensity=0.01, seed=43))))
+    np.testing.assert_array_equal(fast, engine.simulate(plan))  # reproducible
+    other = engine.simulate(make_plan(experiment(spring, noise=Noise(intensity=0.01, seed=43))))
     assert np.abs(other - fast).max() > 1e-3
-    quiet = nb.simulate(make_plan(experiment(spring)))
+    quiet = engine.simulate(make_plan(experiment(spring)))
     assert np.abs(quiet - fast).max() > 1e-3  # the noise is really there
 
 
-def test_additive_noise_over_several_chunks(spring, monkeypatch):
+def test_additive_noise_over_several_chunks(spring, monkeypatch, engine):
     monkeypatch.setattr("brainspec.integrators.plan.CHUNK_ELEMENTS", 64)
     plan = make_plan(experiment(spring, noise=Noise(intensity=0.01, seed=7)))
     assert plan.chunk_steps() < plan.n_steps
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
 
 
-def test_multiplicative_noise_matches_numpy(spring):
+def test_multiplicative_noise_matches_numpy(spring, engine):
     noise = Noise(intensity=0.1, expression="x", seed=1)
     plan = make_plan(experiment(spring, noise=noise))
     assert plan.kernel.noise == "multiplicative"
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
-    assert np.abs(fast - nb.simulate(make_plan(experiment(spring)))).max() > 1e-3
+    assert np.abs(fast - engine.simulate(make_plan(experiment(spring)))).max() > 1e-3
 
 
 # -- every namespace function, every method -------------------------------------------------------
@@ -153,9 +154,9 @@ KITCHEN_SINK = Dynamics(
 
 
 @pytest.mark.parametrize("method", ["Euler", "Heun", "RK4"])
-def test_methods_agree_on_a_nonlinear_model(method):
+def test_methods_agree_on_a_nonlinear_model(method, engine):
     plan = make_plan(experiment(KITCHEN_SINK, dt=0.01, duration=20.0, method=method))
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     assert np.isfinite(fast).all()
     np.testing.assert_allclose(fast, slow, **TIGHT)
     assert np.ptp(fast[:, 0]) > 1.0  # it oscillates through the switches
@@ -171,7 +172,7 @@ def test_every_namespace_name_is_defined():
 
 
 # -- maps and clamping ---------------------------------------------------------------------------
-def test_discrete_map():
+def test_discrete_map(engine):
     logistic = Dynamics(
         name="Logistic",
         system_type="discrete",
@@ -183,7 +184,7 @@ def test_discrete_map():
         parameters={"r": {"value": 2.5}},
     )
     plan = make_plan(experiment(logistic, duration=50.0))
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     x, n, c = columns(plan, fast, "x", "n", "c").T
     assert x[0] == pytest.approx(2.5 * 0.2 * 0.8, abs=1e-15)
@@ -192,7 +193,7 @@ def test_discrete_map():
     assert fast.dtype == np.float64 and np.all(c == 3.0)
 
 
-def test_clamped_states_constant_derivatives_and_inputs():
+def test_clamped_states_constant_derivatives_and_inputs(engine):
     d = Dynamics(
         name="Clamped",
         coupling_inputs={"c_in": {}},  # held at zero without a network
@@ -208,7 +209,7 @@ def test_clamped_states_constant_derivatives_and_inputs():
     )
     plan = make_plan(experiment(d, dt=0.1, duration=3.0, method="RK4"))
     assert plan.kernel.clamp and plan.inputs.shape == (1, 1, 1)
-    fast, slow = both(plan)
+    fast, slow = both(engine, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     x, y, z = columns(plan, fast, "x", "y", "z").T
     np.testing.assert_allclose(x[:4], [0.1, 0.2, 0.3, 0.4], atol=1e-15)
@@ -237,7 +238,7 @@ def test_unwritable_cache_dir_compiles_in_memory(tmp_path, monkeypatch):
     d = Dynamics(name="InMemory", state_variables={"q": {"equation": "-0.5*q", "initial_value": 1}})
     plan = make_plan(experiment(d, dt=0.1, duration=1.0, method="Euler"))
     assert "__file__" not in nb.compile_kernel(plan.kernel)
-    fast, slow = both(plan)
+    fast, slow = both(nb, plan)
     np.testing.assert_allclose(fast, slow, **TIGHT)
     assert fast[-1, 0, 0, 0] == pytest.approx(0.95**10, rel=1e-14)
 

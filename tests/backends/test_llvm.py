@@ -1,0 +1,150 @@
+"""What only the llvm backend has: its IR, its exp, its semantics at special values, its limits.
+
+Its numbers against numpy's are checked with numba's in ``test_compiled.py`` and
+``test_blocks.py`` (the ``engine`` fixture) and for every database model in
+``tests/models/test_database.py``.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+import brainspec.backends.llvm as lv
+import brainspec.backends.numba as nb
+import brainspec.backends.numpy as ref
+from brainspec import Dynamics, SimulationExperiment, SpecError
+from brainspec.backends.members import worker_threads
+from brainspec.backends.registry import get_backend
+from brainspec.schema import Coupling, Network
+from brainspec.simulate import make_plan
+
+
+def experiment(dynamics, *, dt=1.0, duration=40.0):
+    exp = SimulationExperiment(dynamics=dynamics)
+    exp.integration.step_size, exp.integration.duration = dt, duration
+    return exp
+
+
+#: a map whose driving state x passes exactly through -2, -1.75, ..., 0, ..., 2 and beyond, so
+#: that every function meets its special arguments (0, negative, out of domain: nan and inf)
+SPECIAL = Dynamics(
+    name="SpecialValues",
+    system_type="discrete",
+    state_variables={
+        "x": {"equation": "x + 0.25", "initial_value": -2.5},
+        "s": {"equation": "sign(x) + 10*heaviside(x) + 100*heaviside(x, 0.25)"},
+        "m": {"equation": "mod(x, 0.75) + 10*mod(x, -0.75) + 100*(x % 2)"},
+        "f": {"equation": "floor(x) + 10*ceil(x) + 100*abs(x) + 1000*(x // 0.5)"},
+        "w": {"equation": "where(x > -1 and x < 1, 1, where(not x >= 0 or x == 0.5, 2, 3))"},
+        "n": {"equation": "min(log(x + 1.5), 1) + 10*max(sqrt(x), 0.5) + 100*min(x, 0.25, 1/x)"},
+        "p": {"equation": "x**3 + 10*x**2 + 100*abs(x)**0.5 + 2**x + x**(-2) + abs(x)**1.5"},
+        "h": {"equation": "erf(x) + erfc(x) + atan2(x, -0.5) + tanh(x) + sinh(x) + cosh(x)"},
+        "a": {"equation": "arcsin(x/3) + arccos(x/3) + atan(x) + tan(x) + log(x) + exp(3*x)"},
+        "u": {"equation": "g(x, 2) + (x if x > 0 else -2*x)"},
+    },
+    functions={"g": {"arguments": ["q", "r"], "equation": "q**r/(1 + exp(-q))"}},
+)
+
+
+@pytest.mark.parametrize("members", [1, 70])
+def test_special_values_have_numpy_semantics(members):
+    """Serial (libm's exp) and blocks (the branch-free exp): numpy's values, nan and inf where
+    numpy has them."""
+    plan = make_plan(experiment(SPECIAL), batch=members)
+    with np.errstate(all="ignore"):
+        got, want = lv.simulate(plan), ref.simulate(plan)
+    assert np.isnan(want).any() and np.isinf(want).any()  # the special values are reached
+    np.testing.assert_array_equal(np.isnan(got), np.isnan(want))
+    np.testing.assert_array_equal(np.isinf(got), np.isinf(want))
+    finite = np.isfinite(want)
+    np.testing.assert_allclose(got[finite], want[finite], rtol=1e-13, atol=1e-15)
+    x = got[:, 0, 0, 0]
+    assert 0.0 in x and 0.5 in x  # the exact zero and half are met
+
+
+def test_block_exp_is_numbas_branch_free_exp_bit_for_bit():
+    d = Dynamics(
+        name="Exp",
+        system_type="discrete",
+        state_variables={"x": {"equation": "x + 7.3"}, "e": {"equation": "exp(x)"}},
+    )
+    starts = np.stack([np.linspace(-760.0, 10.0, 128), np.zeros(128)], axis=1)
+    plan = make_plan(experiment(d, duration=100.0), initial_states=starts)
+    assert plan.kernel.program.states == ("x", "e")
+    with np.errstate(over="ignore"):
+        got, numba_blocks, want = lv.simulate(plan), nb.simulate(plan), ref.simulate(plan)
+    np.testing.assert_array_equal(got, numba_blocks)
+    e, expected = got[:, 1], want[:, 1]
+    assert (e == 0).any() and np.isinf(e).any() and (e == expected).mean() > 0.5
+    finite = np.isfinite(expected) & (expected > 0)
+    assert np.all(np.abs(e[finite] - expected[finite]) <= np.spacing(expected[finite]))
+
+
+def test_render_shows_the_drivers_and_the_block_loop_vectorises():
+    exp = experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=1.0)
+    text = exp.render("llvm")
+    assert text.startswith("; brainspec llvm kernel: program JansenRit, method Heun")
+    for driver in lv.ENTRY_POINTS.values():
+        assert f'define void @"{driver}"' in text
+    assert text == exp.render("llvm")
+    plan = make_plan(exp, parameter_values={"mu": np.linspace(0.1, 0.3, 100)})
+    lv.simulate_stats(plan, ("min", "max"))
+    optimised = str(lv.compile_kernel(plan.kernel, ("min", "max"))["integrate_stats"].driver.module)
+    assert re.search(r"<\d+ x double>", optimised)  # the loop over a block's members
+    assert "_vexp" not in optimised.split("define")[-1]  # inlined where it is called
+    assert "@exp(" not in optimised  # no scalar libm exp left in the block loop
+
+
+def test_each_driver_compiles_on_first_use():
+    plan = make_plan(experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=1.0))
+    kernel = lv.compile_kernel(plan.kernel)
+    lv.simulate(plan)
+    assert set(kernel) == {"integrate_serial"}  # one member: the block drivers never compiled
+    assert lv.compile_kernel(plan.kernel) is kernel
+    with pytest.raises(KeyError, match="entry points"):
+        kernel["dfun"]
+
+
+def test_networks_are_refused_with_a_hint_and_auto_sends_them_to_numba():
+    d = Dynamics.from_db("Generic2dOscillator")
+    exp = experiment(d, dt=0.1, duration=50_000.0)
+    exp.network = Network(weights=[[0, 1], [1, 0]])
+    exp.coupling = Coupling(post_expression="a*gx", parameters={"a": {"value": 0.01}})
+    plan = make_plan(exp)
+    with pytest.raises(SpecError, match="not networks") as info:
+        lv.simulate(plan)
+    assert "numba" in str(info.value)
+    assert get_backend("auto", plan=plan).NAME == "numba"
+    single = make_plan(experiment(d, dt=0.1, duration=50_000.0))
+    assert get_backend("auto", plan=single).NAME == "llvm"
+    small = make_plan(experiment(d, dt=0.1, duration=10.0))
+    assert get_backend("auto", plan=small).NAME == "numpy"
+
+
+def test_drivers_check_their_arrays():
+    plan = make_plan(experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=1.0))
+    integrate = lv.compile_kernel(plan.kernel)["integrate_serial"]
+    X = plan.x0.reshape(6, 1).copy()
+    P = np.ascontiguousarray(plan.params.reshape(plan.params.shape[0], 1))
+    C, W, out = np.zeros((2, 1)), np.zeros((0, 0, 1)), np.zeros((10, 6, 1))
+    with pytest.raises(TypeError, match="C-contiguous float64"):
+        integrate(X, np.repeat(P, 2, axis=0)[::2], C, W, 0.1, 0, 10, 0, out)  # strided
+    with pytest.raises(TypeError, match="float32"):
+        integrate(X.astype(np.float32), P, C, W, 0.1, 0, 10, 0, out)
+    integrate(X, P, C, W, 0.1, 0, 10, 0, out)
+    np.testing.assert_allclose(out, ref.simulate(plan)[:10, :, 0], rtol=1e-13, atol=1e-15)
+
+
+def test_threads_follow_the_environment(monkeypatch):
+    monkeypatch.setenv("BRAINSPEC_NUM_THREADS", "3")
+    assert worker_threads() == 3
+    plan = make_plan(
+        experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=20.0),
+        parameter_values={"mu": np.linspace(0.1, 0.3, 5 * lv.BLOCK + 3)},
+    )
+    threaded = lv.simulate(plan)
+    monkeypatch.setenv("BRAINSPEC_NUM_THREADS", "1")
+    np.testing.assert_array_equal(threaded, lv.simulate(plan))
