@@ -8,7 +8,7 @@ Targets (issue 3): first run (compile included, empty kernel caches; brainspec, 
 xarray already imported) at most 1/2 of the numpy loop; a repeated run at most 1/20 of it. A
 backend's first run in the process pays its one-off initialisation (numba's about 0.5 s; auto
 pays llvm's). "auto" picks llvm for this size (numpy, stepping one member in Python floats,
-below 2e5 state updates).
+below 5e4 state updates).
 """
 
 from __future__ import annotations

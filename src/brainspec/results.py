@@ -138,10 +138,16 @@ class ExplorationResult:
         plan = plan_of(experiment, batch=1)
         data = data.reshape(*members.shape, *data.shape[1:])
         coords: dict[str, Any] = {}
-        for dim, values in members.coords.items():
-            coords[dim] = (("member",) if members.dims == ("member",) else (dim,), list(values))
+        for dim, values in members.coords.items():  # pandas Indexes: see _time_coordinate
+            if members.dims == ("member",):
+                coords[dim] = ("member", pd.Index(list(values)))
+            else:
+                coords[dim] = pd.Index(list(values), name=dim)
         if exploration.reductions:
-            inner, inner_coord = "reduction", list(exploration.reductions)
+            inner, inner_coord = (
+                "reduction",
+                pd.Index(list(exploration.reductions), name="reduction"),
+            )
         else:
             inner = "time"
             times = plan.times()[exploration.subsample - 1 :: exploration.subsample]

@@ -2,13 +2,14 @@
 ``jax`` (GPU, vmap) and ``llvm`` (the same loops compiled straight with llvmlite, in tens of
 milliseconds; single nodes and batches, no networks).
 
-``"auto"`` picks numpy for small jobs (no compilation to wait for); else, for single nodes and
-batches of them, llvm when llvmlite is installed, and for networks (and where llvmlite is
-missing) numba, else jax, else numpy. The result's attrs say which ran. The line between small
-and large (:data:`SMALL_JOB`) is where a compilation costs about what a run on numpy would:
-numpy steps a single member in Python floats at roughly a microsecond per state update, so a
-job of ``SMALL_JOB`` updates takes it a fraction of a second, about what llvm takes to compile
-(numba takes about a second, then keeps the kernel in its disk cache).
+``"auto"`` picks, for single nodes and batches of them, llvm when llvmlite is installed, and for
+networks (and where llvmlite is missing) numba, else jax; numpy for small jobs (no compilation
+to wait for) and where nothing else is installed. The result's attrs say which ran. The line
+between small and large is where a compilation costs about what a run on numpy would: numpy
+steps a single member in Python floats at roughly 1.3 microseconds per state update, so
+:data:`SMALL_JOB` updates take it about llvm's compile of a single member's driver (0.1 s), and
+:data:`SMALL_NUMBA_JOB` a fraction of numba's first compile (about a second, then kept in its
+disk cache).
 
 Examples
 --------
@@ -28,13 +29,15 @@ import importlib.util
 
 from brainspec.errors import SpecError
 
-__all__ = ["BACKENDS", "SMALL_JOB", "available", "get_backend"]
+__all__ = ["BACKENDS", "SMALL_JOB", "SMALL_NUMBA_JOB", "available", "get_backend"]
 
 BACKENDS = ("numpy", "numba", "jax", "llvm")
 #: the library each backend needs
 _LIBRARIES = {"numpy": "numpy", "numba": "numba", "jax": "jax", "llvm": "llvmlite"}
-#: below this many state updates (steps x states x nodes x members), auto picks numpy
-SMALL_JOB = 200_000
+#: below this many state updates (steps x states x nodes x members), auto picks numpy over llvm
+SMALL_JOB = 50_000
+#: ... and over numba (networks, or where llvmlite is missing)
+SMALL_NUMBA_JOB = 200_000
 
 
 def available() -> list[str]:
@@ -49,14 +52,17 @@ def get_backend(name: str = "auto", *, plan=None, adaptive: str | None = None):
     if key == "auto":
         installed = available()
         work = 0 if plan is None else plan.n_steps * plan.x0.size
+        single = plan is None or (plan.network is None and not plan.kernel.stimuli)
         if adaptive == "tsit5" and "jax" in installed:
             key = "jax"
-        elif adaptive or work < SMALL_JOB:
+        elif adaptive:
+            key = "numpy"
+        elif single and "llvm" in installed:
+            key = "llvm" if work >= SMALL_JOB else "numpy"
+        elif work < SMALL_NUMBA_JOB:
             key = "numpy"
         else:
-            single = plan is None or (plan.network is None and not plan.kernel.stimuli)
-            order = ("llvm", "numba", "jax") if single else ("numba", "jax")
-            key = next((b for b in order if b in installed), "numpy")
+            key = next((b for b in ("numba", "jax") if b in installed), "numpy")
     if key not in BACKENDS:
         raise SpecError(
             f"unknown backend '{name}'", hint="choose one of auto, " + ", ".join(BACKENDS)
