@@ -2,9 +2,20 @@
 
 from __future__ import annotations
 
+import importlib
+
 import pytest
 
 from brainspec import Dynamics
+
+#: the backends that compile the generated kernel into loops over members
+COMPILED = ("numba", "llvm")
+
+
+@pytest.fixture(params=COMPILED)
+def engine(request):
+    """Each compiled backend module in turn (each is checked against numpy)."""
+    return importlib.import_module(f"brainspec.backends.{request.param}")
 
 
 @pytest.fixture

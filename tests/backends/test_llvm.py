@@ -7,7 +7,11 @@ Its numbers against numpy's are checked with numba's in ``test_compiled.py`` and
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
+import textwrap
 
 import numpy as np
 import pytest
@@ -20,6 +24,14 @@ from brainspec.backends.members import worker_threads
 from brainspec.backends.registry import get_backend
 from brainspec.schema import Coupling, Network
 from brainspec.simulate import make_plan
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _cache_dir(tmp_path_factory):
+    """Keep this module's compiled kernels out of the user's cache."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("BRAINSPEC_CACHE_DIR", str(tmp_path_factory.mktemp("brainspec-cache")))
+        yield
 
 
 def experiment(dynamics, *, dt=1.0, duration=40.0):
@@ -83,7 +95,9 @@ def test_block_exp_is_numbas_branch_free_exp_bit_for_bit():
     assert np.all(np.abs(e[finite] - expected[finite]) <= np.spacing(expected[finite]))
 
 
-def test_render_shows_the_drivers_and_the_block_loop_vectorises():
+def test_render_shows_the_drivers_and_the_block_loop_vectorises(tmp_path, monkeypatch):
+    monkeypatch.setenv("BRAINSPEC_CACHE_DIR", str(tmp_path))  # compiled here, not loaded
+    monkeypatch.setattr(lv, "_CACHE", {})
     exp = experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=1.0)
     text = exp.render("llvm")
     assert text.startswith("; brainspec llvm kernel: program JansenRit, method Heun")
@@ -148,3 +162,50 @@ def test_threads_follow_the_environment(monkeypatch):
     threaded = lv.simulate(plan)
     monkeypatch.setenv("BRAINSPEC_NUM_THREADS", "1")
     np.testing.assert_array_equal(threaded, lv.simulate(plan))
+
+
+_SCRIPT = textwrap.dedent(
+    """
+    import sys
+    from brainspec import Dynamics, SimulationExperiment
+    from brainspec.backends import llvm
+    from brainspec.simulate import make_plan
+
+    d = Dynamics(name="ObjectProbe", state_variables={"x": {"equation": "-x", "initial_value": 1}})
+    exp = SimulationExperiment(dynamics=d)
+    exp.integration.step_size, exp.integration.duration = 0.5, 2.0
+    exp.integration.method = "Euler"
+    trace = llvm.simulate(make_plan(exp))
+    driver = llvm.compile_kernel(make_plan(exp).kernel)["integrate_serial"].driver
+    print("numba" in sys.modules, driver.from_disk, float(trace[-1, 0, 0, 0]))
+    """
+)
+
+
+def test_machine_code_is_reused_by_a_fresh_process(tmp_path):
+    env = {**os.environ, "BRAINSPEC_CACHE_DIR": str(tmp_path)}
+
+    def run():
+        done = subprocess.run(
+            [sys.executable, "-c", _SCRIPT], env=env, capture_output=True, text=True, check=False
+        )
+        assert done.returncode == 0, done.stderr
+        numba, from_disk, last = done.stdout.split()
+        assert numba == "False"  # the llvm backend does not need numba
+        return from_disk == "True", float(last)
+
+    assert run() == (False, 0.5**4)
+    (path,) = (tmp_path / "llvm").iterdir()
+    assert path.suffix == ".o" and path.stat().st_size > 0
+    assert run() == (True, 0.5**4)  # the second process loads the machine code
+
+
+def test_unwritable_cache_compiles_every_time(tmp_path, monkeypatch):
+    blocker = tmp_path / "not-a-directory"
+    blocker.write_text("")
+    monkeypatch.setenv("BRAINSPEC_CACHE_DIR", str(blocker))
+    d = Dynamics(name="NoCache", state_variables={"q": {"equation": "-0.5*q", "initial_value": 1}})
+    exp = experiment(d, dt=0.1, duration=1.0)
+    exp.integration.method = "Euler"
+    trace = lv.simulate(make_plan(exp))
+    assert trace[-1, 0, 0, 0] == pytest.approx(0.95**10, rel=1e-14)

@@ -13,7 +13,10 @@ and stimuli run on numba. ``auto`` picks it where it applies (see
   default every CPU the process may use); fewer than :data:`SERIAL_BELOW` members run one at a
   time. The host loop, noise and recording are :mod:`brainspec.backends.members`', shared with
   numba, so a seed gives the numpy backend's numbers.
-- Compiled modules are kept in memory by ``kernel.key`` and the statistics kept.
+- Compiled drivers are kept in memory by ``kernel.key`` and the statistics kept, and their
+  machine code on disk (``<root>/llvm/<hash>.o``, see :mod:`brainspec.backends.diskcache`),
+  keyed by the IR, LLVM's version and the CPU, so a later process skips the optimisation and
+  code generation.
 - The code is compiled for the host's CPU (its vector width), optimised at level 3, without
   fast-math: IEEE arithmetic in the generated order, as on the other backends.
 
@@ -30,15 +33,20 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import ctypes.util
+import hashlib
 import threading
+from pathlib import Path
 
+import llvmlite
 import numpy as np
 from llvmlite import binding as llvm
 
 from brainspec.backends import members as members_
 from brainspec.backends.codegen import KernelSpec
+from brainspec.backends.diskcache import backend_dir, write_once
 from brainspec.backends.llvm_source import BLOCK, DRIVERS, LIBM, render_module
 from brainspec.backends.members import STATISTICS
 from brainspec.integrators.plan import RunPlan
@@ -81,22 +89,50 @@ _DRIVER_TYPE = ctypes.CFUNCTYPE(
 )  # fmt: skip
 
 
+def _object_path(module_text: str, machine) -> Path:
+    """The disk cache's file for the machine code of ``module_text`` on ``machine``: keyed by
+    the IR, the LLVM version, the CPU and its features, and the pipeline below."""
+    digest = hashlib.sha256()
+    for part in (module_text, llvmlite.__version__, machine.triple, llvm.get_host_cpu_name(),
+                 llvm.get_host_cpu_features().flatten(), _PIPELINE):  # fmt: skip
+        digest.update(str(part).encode())
+    return backend_dir("llvm") / f"{digest.hexdigest()[:32]}.o"
+
+
+_PIPELINE = "speed 3, loop and SLP vectorisation"
+
+
 def _compile(module_text: str, driver: str):
-    """The driver ``driver`` of the IR ``module_text``, optimised and compiled, as a ctypes
-    function (ctypes releases the GIL while it runs)."""
+    """The driver ``driver`` of the IR ``module_text``, optimised and compiled (or its machine
+    code loaded from the disk cache), as a ctypes function (ctypes releases the GIL while it
+    runs)."""
     machine = _target_machine()
     module = llvm.parse_assembly(module_text)
     module.triple, module.data_layout = machine.triple, str(machine.target_data)
     module.verify()
-    tuning = llvm.create_pipeline_tuning_options(speed_level=3)
-    tuning.loop_vectorization = tuning.slp_vectorization = True
-    passes = llvm.create_pass_builder(machine, tuning)
-    passes.getModulePassManager().run(module, passes)
+    path = _object_path(module_text, machine)
+    try:
+        cached = path.read_bytes()
+    except OSError:
+        cached = None
+    if cached is None:
+        tuning = llvm.create_pipeline_tuning_options(speed_level=3)
+        tuning.loop_vectorization = tuning.slp_vectorization = True
+        passes = llvm.create_pass_builder(machine, tuning)
+        passes.getModulePassManager().run(module, passes)
     engine = llvm.create_mcjit_compiler(module, machine)
+
+    def store(_module, data: bytes) -> None:
+        if cached is None:
+            with contextlib.suppress(OSError):  # an unwritable cache: compile every time
+                write_once(path, data)
+
+    engine.set_object_cache(notify_func=store, getbuffer_func=lambda _module: cached)
     engine.finalize_object()
     function = _DRIVER_TYPE(engine.get_function_address(driver))
     function.engine = engine  # the machine code lives as long as its engine
-    function.module = module  # the optimised IR (str() shows it)
+    function.module = module  # its IR (optimised, unless the code came from the disk cache)
+    function.from_disk = cached is not None
     return function
 
 

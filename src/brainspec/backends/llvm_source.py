@@ -304,6 +304,8 @@ def _driver(module, name, kernel: KernelSpec, source: str, lanes: int, kept) -> 
         arg.add_attribute("noalias")
     b = ir.IRBuilder(fn.append_basic_block("entry"))
     Z = b.alloca(F64, size=n_rows * lanes, name="Z")
+    with _loop(b, _i(0), _i(n_rows * lanes)) as r:  # zeros: padded lanes get no noise rows
+        b.store(_f(0.0), b.gep(Z, [r]))
     emit = _Expressions(module, b, _user_functions(source), vector=lanes > 1)
     arguments = [f"_z{r}" for r in range(w0)] + ["_t", "_dt"] + [f"_z{w0 + q}" for q in range(n_w)]
     step = inlined_statements(source, "step", arguments, [f"_r{q}" for q in range(n)])

@@ -43,13 +43,10 @@ Examples
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import importlib.util
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numba
@@ -61,6 +58,7 @@ from numba.extending import intrinsic
 
 from brainspec.backends import members as members_
 from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec
+from brainspec.backends.diskcache import backend_dir, write_once
 from brainspec.backends.numba_source import BLOCK, STATISTICS, render_source
 from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
 
@@ -240,29 +238,9 @@ def run_blocks(kernel, members: int, *args) -> None:
 
 
 def cache_dir() -> Path:
-    """Where generated modules are written: ``<root>/numba`` (see the module docstring)."""
-    root = os.environ.get("BRAINSPEC_CACHE_DIR")
-    if not root:
-        base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-        root = Path(base) / "brainspec"
-    return Path(root) / "numba"
-
-
-def _write_once(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` unless it holds it already, atomically (temp file + rename)."""
-    with contextlib.suppress(OSError, UnicodeDecodeError):
-        if path.read_text(encoding="utf-8") == text:
-            return  # unchanged, so numba's cache (stamped by the file's mtime) stays valid
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    """Where generated modules are written: ``<root>/numba`` (see
+    :mod:`brainspec.backends.diskcache`)."""
+    return backend_dir("numba")
 
 
 def _load(text: str) -> dict:
@@ -272,7 +250,7 @@ def _load(text: str) -> dict:
         return vars(sys.modules[name])
     path = cache_dir() / f"{name}.py"
     try:
-        _write_once(path, text)
+        write_once(path, text)
     except OSError:
         scope = {"__name__": name}
         exec(compile(text, f"<brainspec numba {name}>", "exec"), scope)  # our generated code
