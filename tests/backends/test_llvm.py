@@ -22,7 +22,7 @@ import brainspec.backends.numpy as ref
 from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.backends.members import worker_threads
 from brainspec.backends.registry import get_backend
-from brainspec.schema import Coupling, Network
+from brainspec.schema import Coupling, Network, Noise, Stimulus
 from brainspec.simulate import make_plan
 
 
@@ -101,8 +101,9 @@ def test_render_shows_the_drivers_and_the_block_loop_vectorises(tmp_path, monkey
     exp = experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=1.0)
     text = exp.render("llvm")
     assert text.startswith("; brainspec llvm kernel: program JansenRit, method Heun")
-    for driver in lv.ENTRY_POINTS.values():
+    for driver in ("integrate_serial", "integrate_block", "stats_block"):
         assert f'define void @"{driver}"' in text
+    assert "integrate_network" not in text  # no network: not its driver
     assert text == exp.render("llvm")
     plan = make_plan(exp, parameter_values={"mu": np.linspace(0.1, 0.3, 100)})
     lv.simulate_stats(plan, ("min", "max"))
@@ -122,20 +123,36 @@ def test_each_driver_compiles_on_first_use():
         kernel["dfun"]
 
 
-def test_networks_are_refused_with_a_hint_and_auto_sends_them_to_numba():
+def test_auto_picks_llvm_beyond_small_jobs_networks_included():
     d = Dynamics.from_db("Generic2dOscillator")
     exp = experiment(d, dt=0.1, duration=50_000.0)
     exp.network = Network(weights=[[0, 1], [1, 0]])
     exp.coupling = Coupling(post_expression="a*gx", parameters={"a": {"value": 0.01}})
-    plan = make_plan(exp)
-    with pytest.raises(SpecError, match="not networks") as info:
-        lv.simulate(plan)
-    assert "numba" in str(info.value)
-    assert get_backend("auto", plan=plan).NAME == "numba"
+    assert get_backend("auto", plan=make_plan(exp)).NAME == "llvm"
     single = make_plan(experiment(d, dt=0.1, duration=50_000.0))
     assert get_backend("auto", plan=single).NAME == "llvm"
     small = make_plan(experiment(d, dt=0.1, duration=10.0))
     assert get_backend("auto", plan=small).NAME == "numpy"
+
+
+def test_noisy_stimulated_network_sweep_matches_numpy():
+    """Noise per node, a stimulus, delays and a sweep over the coupling strength (members on
+    threads): numpy's numbers."""
+    d = Dynamics.from_db("Generic2dOscillator")
+    exp = experiment(d, dt=0.1, duration=30.0)
+    exp.network = Network(weights=[[0, 1, 0.5], [1, 0, 0], [0.2, 0.3, 0]],
+                          lengths=[[0, 3, 4], [3, 0, 0], [4, 1, 0]])  # fmt: skip
+    exp.coupling = Coupling(post_expression="a*gx", parameters={"a": {"value": 0.05}})
+    exp.stimuli["pulse"] = Stimulus(
+        expression="A*where(t > 5 and t < 10, 1, 0)", parameters={"A": {"value": 0.4}}, nodes=[1],
+        target="c_glob",
+    )  # fmt: skip
+    exp.integration.noise = Noise(intensity={"V": [0.0, 0.02, 0.01]}, seed=11)
+    plan = make_plan(exp, parameter_values={"coupling.a": np.linspace(0.0, 0.2, 5)})
+    assert plan.network is not None and plan.kernel.stimuli and plan.sigma is not None
+    got, want = lv.simulate(plan), ref.simulate(plan)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    assert np.ptp(got[-1, 0, 1]) > 1e-3  # the members differ
 
 
 def test_drivers_check_their_arrays():

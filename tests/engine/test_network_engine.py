@@ -9,7 +9,7 @@ from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.backends.registry import available
 from brainspec.schema import Coupling, Network, Stimulus
 
-BACKENDS = [b for b in ("numpy", "numba", "jax") if b in available()]
+BACKENDS = [b for b in ("numpy", "numba", "jax", "llvm") if b in available()]
 
 W = np.array([[0.0, 0.5, 0.2], [0.3, 0.0, 0.0], [0.0, 1.0, 0.0]])
 L = np.array([[0.0, 6.0, 9.0], [3.0, 0.0, 0.0], [0.0, 12.0, 0.0]])  # mm; 3 mm/ms, dt 0.5

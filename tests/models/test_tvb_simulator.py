@@ -61,7 +61,7 @@ def test_jansen_rit_one_node_matches_tvb():
     )
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "llvm"])
 def test_delayed_network_of_oscillators_matches_tvb(backend):
     """Four Generic2dOscillators, linear coupling of V, delays of several steps."""
     from tvb.simulator import coupling, models

@@ -4,14 +4,13 @@ numba spends about a second on the first compile of a model (its one-off initial
 process, then type inference and lowering of every statement); this backend writes the LLVM IR
 of the drivers itself (:mod:`brainspec.backends.llvm_source`) and hands it to LLVM, the same
 optimiser and code generator numba uses, so a model compiles in tens of milliseconds and runs
-at numba's speed. It runs single nodes and batches of members (parameter sweeps); networks
-and stimuli run on numba. ``auto`` picks it where it applies (see
-:mod:`brainspec.backends.registry`).
+at numba's speed: single nodes, batches of members (parameter sweeps) and networks with delays
+and stimuli. ``auto`` picks it (see :mod:`brainspec.backends.registry`).
 
 - Members of a batch run in blocks of :data:`BLOCK`, members innermost, vectorised, on a thread
   pool (:func:`~brainspec.backends.members.run_blocks`, ``$BRAINSPEC_NUM_THREADS`` threads,
   default every CPU the process may use); fewer than :data:`SERIAL_BELOW` members run one at a
-  time. The host loop, noise and recording are :mod:`brainspec.backends.members`', shared with
+  time. A network runs member by member (members on the pool), every node at every step. The host loop, noise and recording are :mod:`brainspec.backends.members`', shared with
   numba, so a seed gives the numpy backend's numbers.
 - Compiled drivers are kept in memory by ``kernel.key`` and the statistics kept, and their
   machine code on disk (``<root>/llvm/<hash>.o``, see :mod:`brainspec.backends.diskcache`),
@@ -87,6 +86,10 @@ _DRIVER_TYPE = ctypes.CFUNCTYPE(
     None, *[ctypes.c_void_p] * 5, ctypes.c_int64, ctypes.c_double,
     *[ctypes.c_int64] * 3, *[ctypes.c_void_p] * 2, ctypes.c_int64, ctypes.c_int64,
 )  # fmt: skip
+_NETWORK_TYPE = ctypes.CFUNCTYPE(
+    None, *[ctypes.c_void_p] * 13, *[ctypes.c_int64] * 3, ctypes.c_double,
+    *[ctypes.c_int64] * 5,
+)  # fmt: skip
 
 
 def _object_path(module_text: str, machine) -> Path:
@@ -129,7 +132,8 @@ def _compile(module_text: str, driver: str):
 
     engine.set_object_cache(notify_func=store, getbuffer_func=lambda _module: cached)
     engine.finalize_object()
-    function = _DRIVER_TYPE(engine.get_function_address(driver))
+    kind = _NETWORK_TYPE if driver == "integrate_network" else _DRIVER_TYPE
+    function = kind(engine.get_function_address(driver))
     function.engine = engine  # the machine code lives as long as its engine
     function.module = module  # its IR (optimised, unless the code came from the disk cache)
     function.from_disk = cached is not None
@@ -152,6 +156,7 @@ ENTRY_POINTS = {
     "integrate_serial": "integrate_serial",
     "integrate": "integrate_block",
     "integrate_stats": "stats_block",
+    "integrate_network": "integrate_network",
 }
 
 
@@ -176,7 +181,18 @@ class _Kernel(dict):
             function(_pointer(X), _pointer(P), _pointer(C), _pointer(W), _pointer(out),
                      X.shape[1], dt, start, count, n_transient, _pointer(F), _pointer(G), b0, b1)  # fmt: skip
 
-        if driver == "integrate_serial":
+        if driver == "integrate_network":
+
+            def entry(X, P, C, W, H, dt, start, count, n_transient, out, *edges):
+                pointers = [_pointer(a) for a in (X, P, C, W, H, out, *edges)]
+                nodes, batch, horizon = X.shape[1], X.shape[2], H.shape[1]
+                members_.run_blocks(
+                    lambda b0, b1: function(*pointers, nodes, batch, horizon, dt, start, count,
+                                            n_transient, b0, b1),
+                    batch, block=1, threads=members_.worker_threads(),
+                )  # fmt: skip
+
+        elif driver == "integrate_serial":
 
             def entry(X, P, C, W, dt, start, count, n_transient, out):
                 call(X, P, C, W, dt, start, count, n_transient, out, b1=X.shape[1])
@@ -195,9 +211,9 @@ class _Kernel(dict):
         return entry
 
 
-def render_source(kernel: KernelSpec, drivers=DRIVERS, statistics=STATISTICS) -> str:
-    """The LLVM IR of ``kernel``'s ``drivers``, before optimisation (what ``render("llvm")``
-    shows)."""
+def render_source(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> str:
+    """The LLVM IR of ``kernel``'s ``drivers`` (by default those its runs use), before
+    optimisation (what ``render("llvm")`` shows)."""
     prog = kernel.program
     header = (
         f"; brainspec llvm kernel: program {prog.name}, method {kernel.method}, noise "
@@ -226,4 +242,7 @@ def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray
 
 def simulate(plan: RunPlan) -> np.ndarray:
     """Integrate ``plan``; return the trace ``(n_records, n_states, n_nodes, n_batch)``."""
+    if plan.network is not None:
+        integrate_network = compile_kernel(plan.kernel)["integrate_network"]
+        return members_.simulate_network(plan, integrate_network)
     return members_.simulate_members(plan, compile_kernel(plan.kernel), SERIAL_BELOW)

@@ -7,8 +7,8 @@ subset of Python (arithmetic, comparisons, calls of the backend namespace and of
 functions), becomes straight-line IR; no Python type inference is involved, which is why this
 backend compiles in tens of milliseconds where numba takes about a second.
 
-The module defines three drivers with one signature (see :mod:`brainspec.backends.members` for
-the layouts)::
+The module defines the drivers of :mod:`brainspec.backends.members`: ``integrate_network``
+(:func:`_network_driver`) for networks, and three with one signature for the rest::
 
     void integrate_serial / integrate_block / stats_block(
         double* X, double* P, double* C, double* W, double* out_or_S, i64 M, double dt,
@@ -53,8 +53,8 @@ __all__ = ["BLOCK", "DRIVERS", "LIBM", "render_module"]
 
 #: members per block of the block drivers (a multiple of every SIMD width)
 BLOCK = 64
-#: the drivers of the module, in the order they are defined
-DRIVERS = ("integrate_serial", "integrate_block", "stats_block")
+#: the drivers a module can define
+DRIVERS = ("integrate_serial", "integrate_block", "stats_block", "integrate_network")
 
 F64, I64, I32, I1 = ir.DoubleType(), ir.IntType(64), ir.IntType(32), ir.IntType(1)
 
@@ -394,21 +394,157 @@ def _driver(module, name, kernel: KernelSpec, source: str, lanes: int, kept) -> 
     b.ret_void()
 
 
-def render_module(kernel: KernelSpec, drivers=DRIVERS, statistics=STATISTICS) -> ir.Module:
-    """The LLVM module of ``kernel``'s ``drivers`` (``stats_block`` keeping ``statistics``)."""
-    if kernel.coupling is not None or kernel.stimuli:
-        raise SpecError(
-            "the llvm backend runs single nodes and batches of them, not networks or stimuli",
-            hint="run networks with backend='numba' (or 'auto', which picks it)",
+def _python_mod(b: ir.IRBuilder, a, n):
+    """``a % n`` for integers as Python has it (never negative for ``n > 0``)."""
+    r = b.srem(a, n)
+    return b.select(b.icmp_signed("<", r, _i(0)), b.add(r, n), r)
+
+
+def _network_driver(module, kernel: KernelSpec, source: str) -> None:
+    """Define ``integrate_network`` (see :mod:`brainspec.backends.members` for its arrays):
+    members ``b0 .. b1 - 1`` one after the other, every node stepped at every step, with the
+    coupling from the history ring buffer (computed once per step and held over the stages)
+    and the stimuli added to the inputs."""
+    prog, cp = kernel.program, kernel.coupling
+    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
+    n_w = len(kernel.noise_states)
+    rows = cp.history_states if cp is not None else ()
+    n_h = max(len(rows), 1)
+    ptr, iptr = F64.as_pointer(), I64.as_pointer()
+    signature = [ptr] * 6 + [iptr, ptr, iptr, iptr, ptr, ptr, ptr] + [I64] * 3 + [F64]
+    signature += [I64] * 5
+    fn = ir.Function(module, ir.FunctionType(ir.VoidType(), signature), "integrate_network")
+    (X, P, C, W, H, out, sources, weights, delays, indptr, CP, SP, SW,
+     N, B, L, dt, start, count, n_transient, b0, b1) = fn.args  # fmt: skip
+    for arg in fn.args[:13]:
+        arg.add_attribute("noalias")
+    b = ir.IRBuilder(fn.append_basic_block("entry"))
+    local_x = b.alloca(F64, size=b.mul(N, _i(n)), name="X_local")
+    local_y = b.alloca(F64, size=b.mul(N, _i(n)), name="Y_local")
+    local_c = b.alloca(F64, size=b.mul(N, _i(max(n_c, 1))), name="C_local")
+    acc = b.alloca(F64, name="acc")
+    functions = _user_functions(source)
+    emit = _Expressions(module, b, functions, vector=False)
+    arguments = [f"_z{r}" for r in range(n + n_p + n_c)] + ["_t", "_dt"]
+    arguments += [f"_w{q}" for q in range(n_w)]
+    step = inlined_statements(source, "step", arguments, [f"_r{q}" for q in range(n)])
+    n_f = b.sitofp(N, F64)
+
+    def flat(*index_and_sizes):
+        """The flat index of ``(i0, i1, ...)`` in an array of sizes ``(_, s1, s2, ...)``."""
+        (index, *rest) = index_and_sizes
+        for i, size in zip(rest[::2], rest[1::2], strict=True):
+            index = b.add(b.mul(index, size if isinstance(size, ir.Value) else _i(size)),
+                          i if isinstance(i, ir.Value) else _i(i))  # fmt: skip
+        return index
+
+    def per_node(array, row, node, member):  # array[row, node, member] of (rows, N, B)
+        return b.gep(array, [flat(_i(row), node, N, member, B)])
+
+    def local(array, row, node):  # (rows, N) of one member
+        return b.gep(array, [flat(_i(row), node, N)])
+
+    def call(name: str, values: list):
+        names, body = functions[name]
+        return emit.emit(body, dict(zip(names, map(emit.number, values), strict=True)))
+
+    with _loop(b, b0, b1) as member:
+        with _loop(b, _i(0), N) as node:
+            for q in range(n):
+                b.store(b.load(per_node(X, q, node, member)), local(local_x, q, node))
+        cpar = (
+            [b.load(b.gep(CP, [flat(_i(k), member, B)])) for k in range(len(cp.parameters))]
+            if cp
+            else []
         )
+        with _loop(b, _i(0), count) as i:
+            step_n = b.add(start, i)
+            t = b.fmul(b.sitofp(step_n, F64), dt)
+            pos = _python_mod(b, step_n, L)
+            with _loop(b, _i(0), N) as node:
+                for r, q in enumerate(rows):
+                    slot = b.gep(H, [flat(member, pos, L, _i(r), n_h, node, N)])
+                    b.store(b.load(local(local_x, q, node)), slot)
+                for k in range(n_c):
+                    b.store(b.load(per_node(C, k, node, member)), local(local_c, k, node))
+            for term, target in zip(cp.terms, cp.targets, strict=True) if cp else ():
+                with _loop(b, _i(0), N) as node:
+                    b.store(_f(0.0), acc)
+                    first = b.load(b.gep(indptr, [node]))
+                    last = b.load(b.gep(indptr, [b.add(node, _i(1))]))
+                    with _loop(b, first, last) as e:
+                        j = b.load(b.gep(sources, [e]))
+                        delay = b.load(b.gep(delays, [flat(e, member, B)]))
+                        row = _python_mod(b, b.sub(step_n, delay), L)
+                        values = [
+                            b.load(local(local_x, q, node))
+                            if side == "i"
+                            else b.load(
+                                b.gep(H, [flat(member, row, L, _i(rows.index(q)), n_h, j, N)])
+                            )
+                            for q, side in term
+                        ]
+                        pre = call("coupling_pre", [*values, *cpar])
+                        weight = b.load(b.gep(weights, [e]))
+                        b.store(b.fadd(b.load(acc), b.fmul(weight, pre)), acc)
+                    nodes = [] if "N" in cp.parameters else [n_f]
+                    post = call("coupling_post", [b.load(acc), *cpar, *nodes])
+                    slot = local(local_c, target, node)
+                    b.store(b.fadd(b.load(slot), post), slot)
+            offset = 0
+            for k, stim in enumerate(kernel.stimuli):
+                spar = [b.load(b.gep(SP, [flat(_i(offset + m), member, B)]))
+                        for m in range(len(stim.parameters))]  # fmt: skip
+                offset += len(stim.parameters)
+                value = call(f"stimulus_{k}", [t, *spar])
+                with _loop(b, _i(0), N) as node:
+                    slot = local(local_c, stim.target, node)
+                    weight = b.load(b.gep(SW, [flat(_i(k), node, N)]))
+                    b.store(b.fadd(b.load(slot), b.fmul(value, weight)), slot)
+            with _loop(b, _i(0), N) as node:  # every node steps
+                env = {f"_z{q}": b.load(local(local_x, q, node)) for q in range(n)}
+                env |= {f"_z{n + q}": b.load(per_node(P, q, node, member)) for q in range(n_p)}
+                env |= {f"_z{n + n_p + q}": b.load(local(local_c, q, node)) for q in range(n_c)}
+                for q in range(n_w):
+                    noise = b.gep(W, [flat(i, _i(q), n_w, node, N, member, B)])
+                    env[f"_w{q}"] = b.load(noise)
+                env |= {"_t": t, "_dt": dt}
+                for statement in step:
+                    (target,) = statement.targets
+                    env[target.id] = emit.emit(statement.value, env)
+                for q in range(n):
+                    b.store(emit.number(env[f"_r{q}"]), local(local_y, q, node))
+            k = b.sub(step_n, n_transient)
+            recorded = b.icmp_signed(">=", k, _i(0))
+            with _loop(b, _i(0), N) as node:
+                for q in range(n):
+                    value = b.load(local(local_y, q, node))
+                    b.store(value, local(local_x, q, node))
+                    with b.if_then(recorded):
+                        b.store(value, b.gep(out, [flat(k, _i(q), n, node, N, member, B)]))
+        with _loop(b, _i(0), N) as node:
+            for q in range(n):
+                b.store(b.load(local(local_x, q, node)), per_node(X, q, node, member))
+    b.ret_void()
+
+
+def render_module(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> ir.Module:
+    """The LLVM module of ``kernel``'s ``drivers`` (``stats_block`` keeping ``statistics``);
+    by default ``integrate_network`` for networks and stimuli, else the other three."""
+    network = kernel.coupling is not None or bool(kernel.stimuli)
+    if drivers is None:
+        drivers = ("integrate_network",) if network else DRIVERS[:3]
     source = kernel_source(kernel)
     module = ir.Module(name=f"brainspec {kernel.program.name} {kernel.method} {kernel.noise}")
     kept = tuple(s for s in STATISTICS if s in statistics)
-    if drivers != ("integrate_serial",):
+    if {"integrate_block", "stats_block"} & set(drivers):
         _define_vexp(module)
     for name in drivers:
         if name not in DRIVERS:
             raise ValueError(f"unknown driver {name!r}; the drivers are {DRIVERS}")
+        if name == "integrate_network":
+            _network_driver(module, kernel, source)
+            continue
         lanes = 1 if name == "integrate_serial" else BLOCK
         _driver(module, name, kernel, source, lanes, kept if name == "stats_block" else None)
     return module

@@ -9,11 +9,19 @@ A compiled backend provides, per kernel, drivers with one calling convention:
   state after step ``n >= n_transient`` goes to ``out[n - n_transient]`` (n_states, M);
 - ``integrate_stats(X, P, C, W, dt, start, count, n_transient, S, F, G)`` keeps running
   statistics ``S`` (4, n_states, M) of the recorded steps instead, and in ``F``/``G`` the first
-  non-finite recorded step and state per member (``-1``: none).
+  non-finite recorded step and state per member (``-1``: none);
+- for networks, ``integrate_network(X, P, C, W, H, dt, start, count, n_transient, out, sources,
+  weights, delays, indptr, CP, SP, SW)`` steps every node of every member: ``X`` (n_states,
+  N, B), ``P``, ``C`` and ``W`` (count, n_noisy, N, B) likewise per node, ``H`` (B, horizon,
+  n_history, N) the ring buffer of the coupling variables (step ``n`` in row ``n % horizon``,
+  kept between chunks), the edges in CSR form by target (``sources``, ``weights``, ``delays``
+  (n_edges, B) in steps, ``indptr``), coupling parameters ``CP`` (n, B), stimulus parameters
+  ``SP`` (n, B) and weights ``SW`` (n_stimuli, N); ``out`` (rows, n_states, N, B). The coupling
+  is computed from the history once per step and held over its stages.
 
 This module runs a :class:`~brainspec.integrators.plan.RunPlan` through them chunk by chunk
-(:func:`simulate_members`, :func:`member_statistics`) and splits blocks over threads
-(:func:`run_blocks`).
+(:func:`simulate_members`, :func:`member_statistics`, :func:`simulate_network`) and splits
+blocks over threads (:func:`run_blocks`).
 
 Examples
 --------
@@ -32,7 +40,14 @@ import numpy as np
 
 from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
 
-__all__ = ["STATISTICS", "member_statistics", "run_blocks", "simulate_members", "worker_threads"]
+__all__ = [
+    "STATISTICS",
+    "member_statistics",
+    "run_blocks",
+    "simulate_members",
+    "simulate_network",
+    "worker_threads",
+]
 
 #: the running statistics ``integrate_stats`` can keep (Welford's mean and M2, min, max)
 STATISTICS = ("mean", "m2", "min", "max")
@@ -160,3 +175,41 @@ def member_statistics(plan: RunPlan, integrate_stats, statistics) -> dict[str, n
     out["final"] = X.reshape(shape)
     out["bad_row"], out["bad_state"] = F.reshape(plan.batch_shape), G.reshape(plan.batch_shape)
     return out
+
+
+def simulate_network(plan: RunPlan, integrate_network) -> np.ndarray:
+    """Integrate a coupled network (or stimulated nodes) with the driver ``integrate_network``;
+    the trace ``(n_records, n_states, n_nodes, n_batch)``."""
+    net = plan.network
+    f64 = np.float64
+    X = np.ascontiguousarray(plan.x0, dtype=f64).copy()
+    P = np.ascontiguousarray(plan.params, dtype=f64)
+    C = np.ascontiguousarray(plan.inputs, dtype=f64)
+    rows = plan.kernel.coupling.history_states if plan.kernel.coupling is not None else ()
+    batch = plan.batch_shape[1]
+    H = np.empty((batch, net.horizon, max(len(rows), 1), net.n_nodes))
+    for r, s in enumerate(rows):
+        H[:, :, r, :] = plan.x0[s].T[:, None, :]  # history before 0: the initial state
+    SP = np.concatenate([*net.stimulus_params, np.zeros((0, batch))])
+    SW = np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes)
+    edges = (
+        np.ascontiguousarray(net.sources, dtype=np.int64),
+        np.ascontiguousarray(net.weights, dtype=f64),
+        np.ascontiguousarray(net.delays, dtype=np.int64),
+        np.ascontiguousarray(net.indptr, dtype=np.int64),
+        np.ascontiguousarray(net.coupling_params, dtype=f64),
+        np.ascontiguousarray(SP, dtype=f64),
+        SW,
+    )
+    recorder = Recorder(plan)
+    rng = plan.rng() if plan.sigma is not None else None
+    W = np.zeros((0, 0, net.n_nodes, batch))
+    dt = float(plan.dt)
+    for start, count in time_chunks(plan):
+        skip, out = recorder.rows(start, count)
+        if rng is not None:
+            W = np.ascontiguousarray(noise_increments(rng, count, plan.sigma, dt), dtype=f64)
+        # the driver writes step n to out[n - start - skip]
+        integrate_network(X, P, C, W, H, dt, int(start), int(count), int(start + skip), out, *edges)
+        recorder.done(start, skip, out)
+    return recorder.trace

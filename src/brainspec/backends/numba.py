@@ -60,7 +60,7 @@ from brainspec.backends import members as members_
 from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec
 from brainspec.backends.diskcache import backend_dir, write_once
 from brainspec.backends.numba_source import BLOCK, STATISTICS, render_source
-from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.integrators.plan import RunPlan
 
 __all__ = [
     "BLOCK",
@@ -282,52 +282,6 @@ def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
     return _CACHE[key]
 
 
-def _simulate_network(plan: RunPlan) -> np.ndarray:
-    """Integrate a coupled network (or stimulated nodes) with ``integrate_network``."""
-    net = plan.network
-    integrate = compile_kernel(plan.kernel)["integrate_network"]
-    f64 = np.float64
-    X = np.ascontiguousarray(plan.x0, dtype=f64).copy()
-    P = np.ascontiguousarray(plan.params, dtype=f64)
-    C = np.ascontiguousarray(plan.inputs, dtype=f64)
-    rows = plan.kernel.coupling.history_states if plan.kernel.coupling is not None else ()
-    batch = plan.batch_shape[1]
-    H = np.empty((batch, net.horizon, max(len(rows), 1), net.n_nodes))
-    for r, s in enumerate(rows):
-        H[:, :, r, :] = plan.x0[s].T[:, None, :]  # history before 0: the initial state
-    SP = np.concatenate([*net.stimulus_params, np.zeros((0, batch))])
-    SW = np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes)
-    recorder = Recorder(plan)
-    rng = plan.rng() if plan.sigma is not None else None
-    W = np.zeros((0, 0, net.n_nodes, batch))
-    dt = float(plan.dt)
-    for start, count in time_chunks(plan):
-        skip, out = recorder.rows(start, count)
-        if rng is not None:
-            W = np.ascontiguousarray(noise_increments(rng, count, plan.sigma, dt), dtype=f64)
-        integrate(
-            X,
-            P,
-            C,
-            W,
-            H,
-            dt,
-            int(start),
-            int(count),
-            int(start + skip),  # the driver writes step n to out[n - start - skip]
-            out,
-            net.sources,
-            np.ascontiguousarray(net.weights, dtype=f64),
-            net.delays,
-            net.indptr,
-            np.ascontiguousarray(net.coupling_params, dtype=f64),
-            np.ascontiguousarray(SP, dtype=f64),
-            SW,
-        )
-        recorder.done(start, skip, out)
-    return recorder.trace
-
-
 def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray]:
     """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel
     (see :func:`~brainspec.backends.members.member_statistics`)."""
@@ -338,5 +292,6 @@ def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray
 def simulate(plan: RunPlan) -> np.ndarray:
     """Integrate ``plan``; return the trace ``(n_records, n_states, n_nodes, n_batch)``."""
     if plan.network is not None:
-        return _simulate_network(plan)
+        integrate_network = compile_kernel(plan.kernel)["integrate_network"]
+        return members_.simulate_network(plan, integrate_network)
     return members_.simulate_members(plan, compile_kernel(plan.kernel), SERIAL_BELOW)

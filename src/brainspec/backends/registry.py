@@ -1,15 +1,14 @@
-"""Backends by name: ``numpy`` (reference), ``numba`` (compiled CPU loops, networks included),
-``jax`` (GPU, vmap) and ``llvm`` (the same loops compiled straight with llvmlite, in tens of
-milliseconds; single nodes and batches, no networks).
+"""Backends by name: ``numpy`` (reference), ``numba`` (compiled CPU loops), ``jax`` (GPU, vmap)
+and ``llvm`` (the same loops written as LLVM IR and compiled by llvmlite in tens of
+milliseconds, where numba takes about a second).
 
-``"auto"`` picks, for single nodes and batches of them, llvm when llvmlite is installed, and for
-networks (and where llvmlite is missing) numba, else jax; numpy for small jobs (no compilation
-to wait for) and where nothing else is installed. The result's attrs say which ran. The line
-between small and large is where a compilation costs about what a run on numpy would: numpy
-steps a single member in Python floats at roughly 1.3 microseconds per state update, so
-:data:`SMALL_JOB` updates take it about llvm's compile of a single member's driver (0.1 s), and
-:data:`SMALL_NUMBA_JOB` a fraction of numba's first compile (about a second, then kept in its
-disk cache).
+``"auto"`` picks llvm when llvmlite is installed, else numba, else jax, and numpy for small
+jobs (no compilation to wait for) and where nothing else is installed. The result's attrs say
+which ran. The line between small and large is where a compilation costs about what a run on
+numpy would: numpy steps a single member in Python floats at roughly 1.3 microseconds per state
+update, so :data:`SMALL_JOB` updates take it about llvm's compile of a single member's driver
+(0.1 s), and :data:`SMALL_NUMBA_JOB` a fraction of numba's first compile (about a second, then
+kept in its disk cache).
 
 Examples
 --------
@@ -36,7 +35,7 @@ BACKENDS = ("numpy", "numba", "jax", "llvm")
 _LIBRARIES = {"numpy": "numpy", "numba": "numba", "jax": "jax", "llvm": "llvmlite"}
 #: below this many state updates (steps x states x nodes x members), auto picks numpy over llvm
 SMALL_JOB = 50_000
-#: ... and over numba (networks, or where llvmlite is missing)
+#: ... and over numba (where llvmlite is missing)
 SMALL_NUMBA_JOB = 200_000
 
 
@@ -52,12 +51,11 @@ def get_backend(name: str = "auto", *, plan=None, adaptive: str | None = None):
     if key == "auto":
         installed = available()
         work = 0 if plan is None else plan.n_steps * plan.x0.size
-        single = plan is None or (plan.network is None and not plan.kernel.stimuli)
         if adaptive == "tsit5" and "jax" in installed:
             key = "jax"
         elif adaptive:
             key = "numpy"
-        elif single and "llvm" in installed:
+        elif "llvm" in installed:
             key = "llvm" if work >= SMALL_JOB else "numpy"
         elif work < SMALL_NUMBA_JOB:
             key = "numpy"
