@@ -85,7 +85,7 @@ if __name__ == "__main__":
     exp = experiment(Network.from_db("connectivity_76"))
     baseline = best_of(lambda: numpy_ring_buffer(exp), repeat=1)
     reference = numpy_ring_buffer(exp)
-    for backend in ("numba", "jax", "numpy"):
+    for backend in ("llvm", "numba", "jax", "numpy"):
         start = time.perf_counter()
         data = exp.run(backend).integration.data
         first = time.perf_counter() - start
@@ -98,18 +98,20 @@ if __name__ == "__main__":
             baseline,
             0.5 if backend != "numpy" else None,
         )
-    warm = best_of(lambda: exp.run("numba"), repeat=2)
-    print(
-        f"TVB's published time for this job: about {TVB_PUBLISHED_S:.0f} s; brainspec numba "
-        f"{warm:.2f} s ({TVB_PUBLISHED_S / warm:.0f}x faster)"
-    )
+    for backend in ("llvm", "numba"):
+        warm = best_of(lambda b=backend: exp.run(b), repeat=2)
+        print(
+            f"TVB's published time for this job: about {TVB_PUBLISHED_S:.0f} s; brainspec "
+            f"{backend} {warm:.2f} s ({TVB_PUBLISHED_S / warm:.0f}x faster)"
+        )
     for n in (68, 250, 500, 1000):
         net = small_world(n, 5, 0.1, seed=1)
         big = experiment(net)
-        big.run("numba")
-        t = best_of(lambda big=big: big.run("numba"), repeat=1)
         edges = int(np.count_nonzero(np.asarray(net.weights)))
-        print(
-            f"small world n={n:5d} ({edges} edges): numba {t:.2f} s "
-            f"({t / (edges + n) * 1e6:.2f} us per (edge + node) per s of model time)"
-        )
+        for backend in ("llvm", "numba"):
+            big.run(backend)
+            t = best_of(lambda big=big, b=backend: big.run(b), repeat=1)
+            print(
+                f"small world n={n:5d} ({edges} edges): {backend} {t:.2f} s "
+                f"({t / (edges + n) * 1e6:.2f} us per (edge + node) per s of model time)"
+            )

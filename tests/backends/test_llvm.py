@@ -19,7 +19,7 @@ import pytest
 import brainspec.backends.llvm as lv
 import brainspec.backends.numba as nb
 import brainspec.backends.numpy as ref
-from brainspec import Dynamics, SimulationExperiment, SpecError
+from brainspec import Dynamics, SimulationExperiment
 from brainspec.backends.members import worker_threads
 from brainspec.backends.registry import get_backend
 from brainspec.schema import Coupling, Network, Noise, Stimulus

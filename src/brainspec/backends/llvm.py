@@ -46,7 +46,7 @@ from llvmlite import binding as llvm
 from brainspec.backends import members as members_
 from brainspec.backends.codegen import KernelSpec
 from brainspec.backends.diskcache import backend_dir, write_once
-from brainspec.backends.llvm_source import BLOCK, DRIVERS, LIBM, render_module
+from brainspec.backends.llvm_source import BLOCK, LIBM, render_module
 from brainspec.backends.members import STATISTICS
 from brainspec.integrators.plan import RunPlan
 

@@ -32,8 +32,8 @@ Examples
 >>> from brainspec.backends.codegen import KernelSpec
 >>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
 >>> text = str(render_module(KernelSpec(lower(d), "Euler")))
->>> [f'define void @"{name}"' in text for name in DRIVERS]
-[True, True, True]
+>>> [f'define void @"{name}"' in text for name in DRIVERS]  # no network: not the last
+[True, True, True, False]
 """
 
 from __future__ import annotations
