@@ -48,6 +48,7 @@ from brainspec.backends.codegen import KernelSpec
 from brainspec.backends.diskcache import backend_dir, write_once
 from brainspec.backends.llvm_source import BLOCK, LIBM, render_module
 from brainspec.backends.members import STATISTICS
+from brainspec.errors import SpecError
 from brainspec.integrators.plan import RunPlan
 
 __all__ = ["BLOCK", "ENTRY_POINTS", "NAME", "SERIAL_BELOW", "compile_kernel", "render_source",
@@ -62,6 +63,21 @@ _READY: list = []  # holds True once LLVM is initialised and knows libm
 _CACHE: dict[str, dict] = {}  # kernel key and statistics -> its entry points
 
 
+def _math_library() -> ctypes.CDLL:
+    """The C library with the math functions compiled code calls (libm; the C runtime on
+    Windows)."""
+    names = [ctypes.util.find_library(n) for n in ("m", "c")] + ["ucrtbase", "msvcrt"]
+    for name in filter(None, names):
+        with contextlib.suppress(OSError):
+            library = ctypes.CDLL(name)
+            if all(hasattr(library, f) for f in LIBM):
+                return library
+    raise SpecError(
+        f"the llvm backend found no C math library with {', '.join(LIBM)}",
+        hint="run with backend='numba' or 'numpy'",
+    )
+
+
 def _target_machine():
     """A target machine for the host's CPU (its features, its vector width); the first call
     also registers libm's functions with LLVM. Each engine takes ownership of its machine and
@@ -69,7 +85,7 @@ def _target_machine():
     if not _READY:
         llvm.initialize_native_target()
         llvm.initialize_native_asmprinter()
-        libm = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
+        libm = _math_library()
         for name in LIBM:
             llvm.add_symbol(name, ctypes.cast(getattr(libm, name), ctypes.c_void_p).value)
         _READY.append(True)
@@ -225,8 +241,7 @@ def render_source(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> st
 def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> _Kernel:
     """The entry points of ``kernel`` (``integrate_stats`` keeping ``statistics``), kept in
     memory and compiled as they are first used; see :mod:`brainspec.backends.members`."""
-    statistics = tuple(s for s in STATISTICS if s in statistics)
-    key = f"{kernel.key}:{','.join(statistics)}"
+    key, statistics = members_.cache_key(kernel, statistics)
     with _LOCK:
         if key not in _CACHE:
             _CACHE[key] = _Kernel(kernel, statistics)
@@ -236,13 +251,9 @@ def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> _Kernel:
 def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray]:
     """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel
     (see :func:`~brainspec.backends.members.member_statistics`)."""
-    integrate_stats = compile_kernel(plan.kernel, statistics)["integrate_stats"]
-    return members_.member_statistics(plan, integrate_stats, statistics)
+    return members_.simulate_statistics(plan, compile_kernel, statistics)
 
 
 def simulate(plan: RunPlan) -> np.ndarray:
     """Integrate ``plan``; return the trace ``(n_records, n_states, n_nodes, n_batch)``."""
-    if plan.network is not None:
-        integrate_network = compile_kernel(plan.kernel)["integrate_network"]
-        return members_.simulate_network(plan, integrate_network)
-    return members_.simulate_members(plan, compile_kernel(plan.kernel), SERIAL_BELOW)
+    return members_.simulate(plan, compile_kernel, SERIAL_BELOW)

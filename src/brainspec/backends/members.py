@@ -42,10 +42,13 @@ from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time
 
 __all__ = [
     "STATISTICS",
+    "cache_key",
     "member_statistics",
     "run_blocks",
+    "simulate",
     "simulate_members",
     "simulate_network",
+    "simulate_statistics",
     "worker_threads",
 ]
 
@@ -106,6 +109,29 @@ def run_blocks(kernel, members: int, *args, block: int, threads: int) -> None:
         wait(futures)  # no thread may still write into the arrays when this returns
     for future in futures:
         future.result()
+
+
+def cache_key(kernel, statistics) -> tuple[str, tuple[str, ...]]:
+    """The in-memory cache key of ``kernel``'s drivers keeping ``statistics``, and those
+    statistics in :data:`STATISTICS`' order (unknown names dropped)."""
+    kept = tuple(s for s in STATISTICS if s in statistics)
+    return f"{kernel.key}:{','.join(kept)}", kept
+
+
+def simulate(plan: RunPlan, compile_kernel, serial_below: int) -> np.ndarray:
+    """Integrate ``plan`` with a backend's drivers (``compile_kernel(kernel)`` gives them):
+    :func:`simulate_network` for networks, else :func:`simulate_members`."""
+    functions = compile_kernel(plan.kernel)
+    if plan.network is not None:
+        return simulate_network(plan, functions["integrate_network"])
+    return simulate_members(plan, functions, serial_below)
+
+
+def simulate_statistics(plan: RunPlan, compile_kernel, statistics) -> dict[str, np.ndarray]:
+    """:func:`member_statistics` with a backend's ``integrate_stats`` (from
+    ``compile_kernel(kernel, statistics)``)."""
+    integrate_stats = compile_kernel(plan.kernel, statistics)["integrate_stats"]
+    return member_statistics(plan, integrate_stats, statistics)
 
 
 def _flat(values: np.ndarray, members: int) -> np.ndarray:

@@ -275,8 +275,7 @@ def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
 
     Functions compile on their first call (or load from numba's disk cache).
     """
-    statistics = tuple(s for s in STATISTICS if s in statistics)
-    key = f"{kernel.key}:{','.join(statistics)}"
+    key, statistics = members_.cache_key(kernel, statistics)
     if key not in _CACHE:
         _CACHE[key] = _load(render_source(kernel, statistics))
     return _CACHE[key]
@@ -285,13 +284,9 @@ def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
 def simulate_stats(plan: RunPlan, statistics=STATISTICS) -> dict[str, np.ndarray]:
     """Integrate ``plan`` keeping only running statistics of the recorded steps, in the kernel
     (see :func:`~brainspec.backends.members.member_statistics`)."""
-    integrate_stats = compile_kernel(plan.kernel, statistics)["integrate_stats"]
-    return members_.member_statistics(plan, integrate_stats, statistics)
+    return members_.simulate_statistics(plan, compile_kernel, statistics)
 
 
 def simulate(plan: RunPlan) -> np.ndarray:
     """Integrate ``plan``; return the trace ``(n_records, n_states, n_nodes, n_batch)``."""
-    if plan.network is not None:
-        integrate_network = compile_kernel(plan.kernel)["integrate_network"]
-        return members_.simulate_network(plan, integrate_network)
-    return members_.simulate_members(plan, compile_kernel(plan.kernel), SERIAL_BELOW)
+    return members_.simulate(plan, compile_kernel, SERIAL_BELOW)
