@@ -19,7 +19,7 @@ import pytest
 import brainspec.backends.llvm as lv
 import brainspec.backends.numba as nb
 import brainspec.backends.numpy as ref
-from brainspec import Dynamics, SimulationExperiment
+from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.backends.members import worker_threads
 from brainspec.backends.registry import get_backend
 from brainspec.schema import Coupling, Network, Noise, Stimulus
@@ -226,3 +226,24 @@ def test_unwritable_cache_compiles_every_time(tmp_path, monkeypatch):
     exp.integration.method = "Euler"
     trace = lv.simulate(make_plan(exp))
     assert trace[-1, 0, 0, 0] == pytest.approx(0.95**10, rel=1e-14)
+
+
+def test_an_expression_outside_the_kernel_language_is_named():
+    """The kernel source is a small Python subset; anything else is a SpecError naming it."""
+    import ast
+
+    from llvmlite import ir
+
+    from brainspec.backends.llvm_source import F64, _Expressions
+
+    module = ir.Module()
+    fn = ir.Function(module, ir.FunctionType(F64, [F64, F64]), "f")
+    builder = ir.IRBuilder(fn.append_basic_block())
+    emit = _Expressions(module, builder, {}, vector=False)
+    env = dict(zip(("a", "b"), fn.args, strict=True))
+    assert emit.emit(ast.parse("where(a < b, a % b, -a)", mode="eval").body, env).type == F64
+    for text in ("a @ b", "a < b < 1", "hypot(a, b)", "'text'"):
+        with pytest.raises(SpecError, match="the llvm backend cannot compile") as info:
+            emit.emit(ast.parse(text, mode="eval").body, env)
+        assert ast.unparse(ast.parse(text, mode="eval").body) in str(info.value)
+        assert "backend='numba'" in str(info.value)

@@ -127,6 +127,8 @@ class _Expressions:
         elif isinstance(node, ast.BinOp) and type(node.op) in _ARITHMETIC:
             left, right = (self.number(self.emit(n, env)) for n in (node.left, node.right))
             return getattr(b, _ARITHMETIC[type(node.op)])(left, right)
+        elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod):  # Python's: floored
+            return self._mod(*(self.number(self.emit(n, env)) for n in (node.left, node.right)))
         elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
             return self._power(self.number(self.emit(node.left, env)), node.right, env)
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
