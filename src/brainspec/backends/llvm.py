@@ -201,7 +201,7 @@ class _Kernel(dict):
 
             def entry(X, P, C, W, H, dt, start, count, n_transient, out, *edges):
                 pointers = [_pointer(a) for a in (X, P, C, W, H, out, *edges)]
-                nodes, batch, horizon = X.shape[1], X.shape[2], H.shape[1]
+                nodes, batch, horizon = X.shape[1], X.shape[2], H.shape[3]
                 members_.run_blocks(
                     lambda b0, b1: function(*pointers, nodes, batch, horizon, dt, start, count,
                                             n_transient, b0, b1),

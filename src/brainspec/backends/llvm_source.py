@@ -465,7 +465,7 @@ def _network_driver(module, kernel: KernelSpec, source: str) -> None:
             pos = _python_mod(b, step_n, L)
             with _loop(b, _i(0), N) as node:
                 for r, q in enumerate(rows):
-                    slot = b.gep(H, [flat(member, pos, L, _i(r), n_h, node, N)])
+                    slot = b.gep(H, [flat(member, _i(r), n_h, node, N, pos, L)])
                     b.store(b.load(local(local_x, q, node)), slot)
                 for k in range(n_c):
                     b.store(b.load(per_node(C, k, node, member)), local(local_c, k, node))
@@ -477,12 +477,13 @@ def _network_driver(module, kernel: KernelSpec, source: str) -> None:
                     with _loop(b, first, last) as e:
                         j = b.load(b.gep(sources, [e]))
                         delay = b.load(b.gep(delays, [flat(e, member, B)]))
-                        row = _python_mod(b, b.sub(step_n, delay), L)
+                        row = b.sub(pos, delay)  # (n - delay) % L, as 0 <= delay < L
+                        row = b.select(b.icmp_signed("<", row, _i(0)), b.add(row, L), row)
                         values = [
                             b.load(local(local_x, q, node))
                             if side == "i"
                             else b.load(
-                                b.gep(H, [flat(member, row, L, _i(rows.index(q)), n_h, j, N)])
+                                b.gep(H, [flat(member, _i(rows.index(q)), n_h, j, N, row, L)])
                             )
                             for q, side in term
                         ]

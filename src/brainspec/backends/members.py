@@ -12,9 +12,10 @@ A compiled backend provides, per kernel, drivers with one calling convention:
   non-finite recorded step and state per member (``-1``: none);
 - for networks, ``integrate_network(X, P, C, W, H, dt, start, count, n_transient, out, sources,
   weights, delays, indptr, CP, SP, SW)`` steps every node of every member: ``X`` (n_states,
-  N, B), ``P``, ``C`` and ``W`` (count, n_noisy, N, B) likewise per node, ``H`` (B, horizon,
-  n_history, N) the ring buffer of the coupling variables (step ``n`` in row ``n % horizon``,
-  kept between chunks), the edges in CSR form by target (``sources``, ``weights``, ``delays``
+  N, B), ``P``, ``C`` and ``W`` (count, n_noisy, N, B) likewise per node, ``H`` (B, n_history, N,
+  horizon) the ring buffer of the coupling variables (step ``n`` in column ``n % horizon``,
+  kept between chunks; a node's recent past is contiguous, so an edge's delayed reads stay in
+  the cache from step to step), the edges in CSR form by target (``sources``, ``weights``, ``delays``
   (n_edges, B) in steps, ``indptr``), coupling parameters ``CP`` (n, B), stimulus parameters
   ``SP`` (n, B) and weights ``SW`` (n_stimuli, N); ``out`` (rows, n_states, N, B). The coupling
   is computed from the history once per step and held over its stages.
@@ -213,9 +214,9 @@ def simulate_network(plan: RunPlan, integrate_network) -> np.ndarray:
     C = np.ascontiguousarray(plan.inputs, dtype=f64)
     rows = plan.kernel.coupling.history_states if plan.kernel.coupling is not None else ()
     batch = plan.batch_shape[1]
-    H = np.empty((batch, net.horizon, max(len(rows), 1), net.n_nodes))
+    H = np.empty((batch, max(len(rows), 1), net.n_nodes, net.horizon))
     for r, s in enumerate(rows):
-        H[:, :, r, :] = plan.x0[s].T[:, None, :]  # history before 0: the initial state
+        H[:, r, :, :] = plan.x0[s].T[:, :, None]  # history before 0: the initial state
     SP = np.concatenate([*net.stimulus_params, np.zeros((0, batch))])
     SW = np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes)
     edges = (

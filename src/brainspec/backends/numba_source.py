@@ -323,11 +323,11 @@ def _network_driver(kernel: KernelSpec) -> list[str]:
         "@_njit(parallel=True, **_JIT)",
         "def integrate_network(X, P, C, W, H, dt, start, count, n_transient, out, sources, weights,",
         "                      delays, indptr, CP, SP, SW):",
-        '    """Networks: ``X`` (n_states, N, B), ``H`` (B, horizon, n_history, N) the ring buffer',
+        '    """Networks: ``X`` (n_states, N, B), ``H`` (B, n_history, N, horizon) the ring buffer',
         "    of the coupling variables (kept between chunks); coupling from the history, computed",
         '    once per step and held over its stages; then every node steps."""',
         "    _N = X.shape[1]",
-        "    _L = H.shape[1]",
+        "    _L = H.shape[3]",
         "    for _b in _prange(X.shape[2]):",
         "        _X = X[:, :, _b].copy()",
         "        _Y = _X.copy()",
@@ -338,14 +338,14 @@ def _network_driver(kernel: KernelSpec) -> list[str]:
         "            _pos = _n % _L",
     ]
     rows = cp.history_states if cp is not None else ()
-    lines += [f"            H[_b, _pos, {r}, :] = _X[{s}, :]" for r, s in enumerate(rows)]
+    lines += [f"            H[_b, {r}, :, _pos] = _X[{s}, :]" for r, s in enumerate(rows)]
     lines += [f"            _C[{k}, :] = C[{k}, :, _b]" for k in range(n_inputs)]
     if cp is not None:
         cpar = [f"CP[{i}, _b]" for i in range(len(cp.parameters))]
         nodes = [] if "N" in cp.parameters else ["float(_N)"]
         for term, target in zip(cp.terms, cp.targets, strict=True):
             args = [
-                f"_X[{s}, _node]" if side == "i" else f"H[_b, _row, {rows.index(s)}, _j]"
+                f"_X[{s}, _node]" if side == "i" else f"H[_b, {rows.index(s)}, _j, _row]"
                 for s, side in term
             ]
             lines += [
@@ -353,7 +353,8 @@ def _network_driver(kernel: KernelSpec) -> list[str]:
                 "                _acc = 0.0",
                 "                for _e in range(indptr[_node], indptr[_node + 1]):",
                 "                    _j = sources[_e]",
-                "                    _row = (_n - delays[_e, _b]) % _L",
+                "                    _row = _pos - delays[_e, _b]  # (n - delay) % L",
+                "                    _row = _row + _L if _row < 0 else _row",
                 f"                    _acc += weights[_e] * coupling_pre({', '.join(args + cpar)})",
                 f"                _C[{target}, _node] += coupling_post({', '.join(['_acc', *cpar, *nodes])})",
             ]
