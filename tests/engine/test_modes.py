@@ -60,7 +60,7 @@ def reference(c=0.0):
     return hand_heun(f, [np.ones(3), -0.5 * np.ones(3)])  # (time, variable, mode)
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba", "jax"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "jax", "llvm"])
 def test_modes_match_a_hand_written_matrix_loop(backend):
     data = experiment().run(backend).integration.data
     assert data.dims == ("time", "variable", "mode")

@@ -80,7 +80,7 @@ def test_damped_spring_settles_at_the_load_equilibrium(damped_spring):
         ("RK4", 4, [8.0, 4.0, 2.0, 1.0]),
     ],
 )
-@pytest.mark.parametrize("backend", ["numpy", "numba", "jax"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "jax", "llvm"])
 def test_convergence_order(spring, method, order, dts, backend):
     errors = []
     for dt in dts:

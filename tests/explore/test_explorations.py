@@ -91,7 +91,7 @@ def test_zip_mode_has_one_member_dimension(spring):
         exp.run("numpy")
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba", "jax"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "jax", "llvm"])
 @pytest.mark.parametrize("with_spectrum", [True, False])
 def test_reductions_equal_reductions_of_the_trace(spring, backend, with_spectrum):
     exp = mass_experiment(spring, duration=600.0)
@@ -140,7 +140,7 @@ def test_unknown_names_are_refused(spring):
 
 
 @pytest.mark.parametrize("keep", ["trace", ["final", "max"]])
-@pytest.mark.parametrize("backend", ["numpy", "numba"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "llvm"])
 def test_failing_member_is_recorded_without_losing_the_others(backend, keep):
     d = Dynamics(
         name="Growth",
@@ -228,7 +228,7 @@ def test_exploration_yaml_round_trips(spring):
     assert "keep:\n    - final\n    - ptp" in text
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba"])
+@pytest.mark.parametrize("backend", ["numpy", "numba", "llvm"])
 def test_sweep_over_the_integration_step_shows_heuns_order(spring, backend):
     exp = mass_experiment(spring, duration=400.0)
     exp.explorations.clear()
