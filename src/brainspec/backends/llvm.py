@@ -177,9 +177,9 @@ ENTRY_POINTS = {
 
 
 class _Kernel(dict):
-    """The entry points of one kernel (``integrate_serial``, ``integrate``,
-    ``integrate_stats``), each compiled on its first use (a model compiles only the drivers
-    its runs need)."""
+    """The entry points of one kernel (:data:`ENTRY_POINTS`: ``integrate_serial``,
+    ``integrate``, ``integrate_stats``, ``integrate_network``), each compiled on its first use
+    (a model compiles only the drivers its runs need)."""
 
     def __init__(self, kernel: KernelSpec, statistics: tuple[str, ...]):
         super().__init__()
