@@ -40,17 +40,15 @@ def write_once(path: Path, data: str | bytes) -> None:
     A file that already holds ``data`` is left alone (numba stamps its cache by the module
     file's modification time). Raises ``OSError`` where the folder cannot be written.
     """
-    binary = isinstance(data, bytes)
-    with contextlib.suppress(OSError, UnicodeDecodeError):
-        if (path.read_bytes() if binary else path.read_text(encoding="utf-8")) == data:
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    with contextlib.suppress(OSError):
+        if path.read_bytes() == raw:
             return
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=".tmp")
     try:
-        with os.fdopen(
-            fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})
-        ) as f:
-            f.write(data)
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

@@ -35,6 +35,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
+import functools
 import hashlib
 import threading
 from pathlib import Path
@@ -59,7 +60,6 @@ NAME = "llvm"
 SERIAL_BELOW = 16
 
 _LOCK = threading.RLock()
-_READY: list = []  # holds True once LLVM is initialised and knows libm
 _CACHE: dict[str, dict] = {}  # kernel key and statistics -> its entry points
 
 
@@ -78,17 +78,20 @@ def _math_library() -> ctypes.CDLL:
     )
 
 
+@functools.cache
+def _initialise() -> None:
+    """Once per process: LLVM's native target, and libm's functions made known to it."""
+    llvm.initialize_native_target()
+    llvm.initialize_native_asmprinter()
+    libm = _math_library()
+    for name in LIBM:
+        llvm.add_symbol(name, ctypes.cast(getattr(libm, name), ctypes.c_void_p).value)
+
+
 def _target_machine():
-    """A target machine for the host's CPU (its features, its vector width); the first call
-    also registers libm's functions with LLVM. Each engine takes ownership of its machine and
-    deletes it with itself, so every compilation gets a new one."""
-    if not _READY:
-        llvm.initialize_native_target()
-        llvm.initialize_native_asmprinter()
-        libm = _math_library()
-        for name in LIBM:
-            llvm.add_symbol(name, ctypes.cast(getattr(libm, name), ctypes.c_void_p).value)
-        _READY.append(True)
+    """A target machine for the host's CPU (its features, its vector width). Each engine takes
+    ownership of its machine and deletes it with itself, so every compilation gets a new one."""
+    _initialise()
     target = llvm.Target.from_triple(llvm.get_process_triple())
     return target.create_target_machine(
         cpu=llvm.get_host_cpu_name(),
@@ -113,12 +116,13 @@ def _object_path(module_text: str, machine) -> Path:
     the IR, the LLVM version, the CPU and its features, and the pipeline below."""
     digest = hashlib.sha256()
     for part in (module_text, llvmlite.__version__, machine.triple, llvm.get_host_cpu_name(),
-                 llvm.get_host_cpu_features().flatten(), _PIPELINE):  # fmt: skip
+                 llvm.get_host_cpu_features().flatten(), sorted(_PIPELINE.items())):  # fmt: skip
         digest.update(str(part).encode())
     return backend_dir("llvm") / f"{digest.hexdigest()[:32]}.o"
 
 
-_PIPELINE = "speed 3, loop and SLP vectorisation"
+#: the optimisation pipeline's settings (part of the disk cache's key)
+_PIPELINE = {"speed_level": 3, "loop_vectorization": True, "slp_vectorization": True}
 
 
 def _compile(module_text: str, driver: str):
@@ -135,16 +139,16 @@ def _compile(module_text: str, driver: str):
     except OSError:
         cached = None
     if cached is None:
-        tuning = llvm.create_pipeline_tuning_options(speed_level=3)
-        tuning.loop_vectorization = tuning.slp_vectorization = True
+        tuning = llvm.create_pipeline_tuning_options(speed_level=_PIPELINE["speed_level"])
+        tuning.loop_vectorization = _PIPELINE["loop_vectorization"]
+        tuning.slp_vectorization = _PIPELINE["slp_vectorization"]
         passes = llvm.create_pass_builder(machine, tuning)
         passes.getModulePassManager().run(module, passes)
     engine = llvm.create_mcjit_compiler(module, machine)
 
-    def store(_module, data: bytes) -> None:
-        if cached is None:
-            with contextlib.suppress(OSError):  # an unwritable cache: compile every time
-                write_once(path, data)
+    def store(_module, data: bytes) -> None:  # called when LLVM compiled, not when loaded
+        with contextlib.suppress(OSError):  # an unwritable cache: compile every time
+            write_once(path, data)
 
     engine.set_object_cache(notify_func=store, getbuffer_func=lambda _module: cached)
     engine.finalize_object()
