@@ -17,9 +17,10 @@ parameter 'k': value must be a number
 from __future__ import annotations
 
 import difflib
+import functools
 from collections.abc import Iterable
 
-__all__ = ["SimulationError", "SpecError", "UnitError", "did_you_mean"]
+__all__ = ["SimulationError", "SpecError", "UnitError", "did_you_mean", "refuse_deep_nesting"]
 
 
 class SpecError(ValueError):
@@ -82,3 +83,33 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str:
         return ""
     quoted = " or ".join(f"'{c}'" for c in close)
     return f" (did you mean {quoted}?)"
+
+
+def refuse_deep_nesting(function):
+    """Decorate a function that walks a model's expressions recursively (sympy, the printers,
+    the compilers): a ``RecursionError`` in it becomes a :class:`SpecError`, as it can only come
+    from expressions nested too deeply (after derived quantities and functions are composed).
+
+    >>> @refuse_deep_nesting
+    ... def walk(depth):
+    ...     return walk(depth + 1)
+    >>> walk(0)
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: the model's expressions are nested too deeply to be compiled (Python's recursion limit)
+      hint: write a long piecewise definition as a sum of where() terms rather than nested where() calls, or shorten chains of functions calling functions
+    """
+
+    @functools.wraps(function)
+    def guarded(*args, **kwargs):
+        try:
+            return function(*args, **kwargs)
+        except RecursionError:
+            raise SpecError(
+                "the model's expressions are nested too deeply to be compiled (Python's "
+                "recursion limit)",
+                hint="write a long piecewise definition as a sum of where() terms rather than "
+                "nested where() calls, or shorten chains of functions calling functions",
+            ) from None
+
+    return guarded

@@ -11,7 +11,8 @@ It holds, in evaluation order:
 - the exact Jacobian of the vector field (computed on first use).
 
 Parameter and initial values are *not* part of a program: they are runtime data, so changing them
-never recompiles anything. :attr:`Program.key` identifies the structure for caches.
+never recompiles anything. :attr:`Program.key` (:func:`structure_key`) identifies the structure
+for caches.
 
 Examples
 --------
@@ -29,6 +30,7 @@ Matrix([
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -37,14 +39,20 @@ from graphlib import TopologicalSorter
 import sympy
 from sympy.core.function import AppliedUndef
 
+from brainspec.errors import refuse_deep_nesting
 from brainspec.symbolic.model import TIME, ParsedDynamics
 from brainspec.symbolic.modes import mode_expressions
 from brainspec.symbolic.parse import called_functions, free_names
 
-__all__ = ["SMALL_FUNCTION_OPS", "Program", "lower"]
+__all__ = ["SMALL_FUNCTION_OPS", "Program", "Temporary", "lower", "structure_key"]
 
 #: user functions with at most this many operations (and no calls) are inlined where called
 SMALL_FUNCTION_OPS = 12
+
+
+class Temporary(sympy.Symbol):
+    """A common subexpression of the lowering (``_t0``, ``_t1``...): a symbol of its own class,
+    so that it never equals a user's symbol of the same name and prints as itself in code."""
 
 
 @dataclass(frozen=True)
@@ -97,21 +105,8 @@ class Program:
 
     @cached_property
     def key(self) -> str:
-        """A hash of the program's structure (not of parameter or initial values)."""
-        text = repr(
-            (
-                self.states,
-                self.parameters,
-                self.coupling_inputs,
-                self.derived_parameters,
-                self.assignments,
-                self.derivatives,
-                self.outputs,
-                self.noise,
-                self.discrete,
-            )
-        )
-        return hashlib.sha256(text.encode()).hexdigest()[:20]
+        """:func:`structure_key` of the program (not of parameter or initial values)."""
+        return structure_key(self)
 
     @cached_property
     def jacobian(self) -> sympy.Matrix:
@@ -156,6 +151,48 @@ class Program:
         if self.noise is not None:
             lines += [f"g_{s} = {to_text(e)}" for s, e in zip(self.states, self.noise, strict=True)]
         return "\n".join(lines)
+
+
+def structure_key(obj) -> str:
+    """The cache key of a lowered object: a hash of everything that shapes the code made from it.
+
+    ``obj`` is a frozen dataclass (a :class:`Program`, a coupling or stimulus term, a kernel
+    spec...); every field that takes part in its equality goes in (a field added later does
+    too), sympy expressions as ``srepr`` (exact: floats with all their digits, symbols with their
+    class and assumptions), nested objects with a ``key`` by that key, and brainspec's version.
+    Every compile cache (in memory, on disk, on Dask workers) keys by it.
+
+    Examples
+    --------
+    >>> from brainspec import Dynamics
+    >>> one = lower(Dynamics(state_variables={"x": {"equation": "-x + 0.1"}}))
+    >>> two = lower(Dynamics(state_variables={"x": {"equation": "-x + 0.1000000000000001"}}))
+    >>> one.key == structure_key(one), one.key == two.key
+    (True, False)
+    """
+    from brainspec._version import __version__
+
+    text = f"brainspec {__version__}: {_describe(obj, top=True)}"
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def _describe(obj, top: bool = False) -> str:
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        if not top and hasattr(obj, "key"):
+            return f"{type(obj).__name__}<{obj.key}>"
+        parts = (
+            f"{f.name}={_describe(getattr(obj, f.name))}"
+            for f in dataclasses.fields(obj)
+            if f.compare
+        )
+        return f"{type(obj).__name__}({', '.join(parts)})"
+    if isinstance(obj, sympy.Basic):
+        return sympy.srepr(obj)
+    if isinstance(obj, (tuple, list)):
+        return f"({', '.join(_describe(o) for o in obj)})"
+    if isinstance(obj, dict):
+        return f"{{{', '.join(f'{_describe(k)}: {_describe(v)}' for k, v in obj.items())}}}"
+    return repr(obj)
 
 
 def _inline_functions(expr: sympy.Expr, functions: dict) -> sympy.Expr:
@@ -207,6 +244,7 @@ def _in_order(assignments: dict[sympy.Symbol, sympy.Expr]) -> tuple:
     return tuple((s, assignments[s]) for s in TopologicalSorter(deps).static_order())
 
 
+@refuse_deep_nesting
 def lower(spec, noise_expression: str | None = None) -> Program:
     """Lower a :class:`~brainspec.schema.Dynamics` (or an experiment's) into a :class:`Program`.
 
@@ -248,7 +286,7 @@ def lower(spec, noise_expression: str | None = None) -> Program:
         noise = [prepare(e) for e in _noise_expressions(dynamics, noise_expression)]
 
     targets = rhs + dv_exprs + list(noise or ())
-    temps = sympy.numbered_symbols("_t")
+    temps = sympy.numbered_symbols("_t", cls=Temporary)
     replacements, reduced = sympy.cse(targets, symbols=temps, optimizations="basic")
     n, m = len(rhs), len(dv_exprs)
     assignments = dict(replacements)

@@ -21,21 +21,23 @@ Examples
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 from functools import cached_property
 
 import sympy
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.symbolic.model import TIME
+from brainspec.lower import structure_key
+from brainspec.symbolic.model import TIME, name_problem
 from brainspec.symbolic.modes import element
 from brainspec.symbolic.parse import free_names, parse_expression
 
-__all__ = ["CouplingProgram", "StimulusTerm", "lower_coupling", "lower_stimuli"]
+__all__ = ["GX", "NODES", "CouplingProgram", "StimulusTerm", "lower_coupling", "lower_stimuli"]
 
 #: the number of nodes, usable in a coupling's post-expression (e.g. Kuramoto's a/N)
 NODES = "N"
+#: the weighted sum over the sending nodes, the argument of a coupling's post-expression
+GX = "gx"
 
 
 @dataclass(frozen=True)
@@ -77,9 +79,8 @@ class CouplingProgram:
 
     @cached_property
     def key(self) -> str:
-        """A hash of the structure (for compile caches)."""
-        text = repr((self.pre, self.pre_args, self.terms, self.post, self.parameters, self.targets))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        """:func:`~brainspec.lower.structure_key` of the coupling (for compile caches)."""
+        return structure_key(self)
 
 
 @dataclass(frozen=True)
@@ -103,6 +104,13 @@ def _input_indices(program, name: str, where: str) -> list[int]:
             + (", ".join(inputs) or "-"),
         )
     return found
+
+
+def _check_parameter_names(where: str, names) -> None:
+    for name in names:
+        problem = name_problem(name)
+        if problem:
+            raise SpecError(f"{where}: '{name}' {problem[0]}", hint=problem[1])
 
 
 def lower_coupling(experiment, program=None) -> CouplingProgram | None:
@@ -130,6 +138,7 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
         return index[state if modes == 1 else f"{state}[{mode}]"]
 
     params = list(coupling.parameters)
+    _check_parameter_names("coupling.parameters", params)
     generic = {"x_i", "x_j"}  # they win over a state named x: for one variable they agree
     sided = {
         f"{s}_{side}": (s, side) for s in states for side in "ij" if f"{s}_{side}" not in generic
@@ -160,7 +169,7 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
     terms = tuple(
         tuple((at(s, m), side) for s, side in term) for term in per_term for m in range(modes)
     )
-    known_post = set(params) | {"gx"} | ({NODES} if NODES not in params else set())
+    known_post = set(params) | {GX} | ({NODES} if NODES not in params else set())
     post = parse_expression(
         coupling.post_expression, known=known_post, where="coupling.post_expression"
     )
@@ -189,6 +198,7 @@ def lower_stimuli(experiment, program) -> tuple[StimulusTerm, ...]:
     out = []
     for name, stim in experiment.stimuli.items():
         where = f"stimulus '{name}'"
+        _check_parameter_names(f"{where}, parameters", stim.parameters)
         expr = parse_expression(stim.expression, known=set(stim.parameters) | {TIME}, where=where)
         out += [  # a model with modes: the stimulus reaches every mode of its target
             StimulusTerm(name, expr, tuple(stim.parameters), k)

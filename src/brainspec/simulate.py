@@ -25,14 +25,16 @@ from __future__ import annotations
 import contextlib
 import json
 import logging
+import math
 import sys
 from collections.abc import Mapping
 
 import numpy as np
 
 from brainspec.backends.codegen import KernelSpec
+from brainspec.budget import check_memory, dimensions
 from brainspec.errors import SimulationError, SpecError, did_you_mean
-from brainspec.integrators.plan import NetworkArrays, RunPlan
+from brainspec.integrators.plan import NetworkArrays, RunPlan, check_trace
 from brainspec.lower import Program, lower
 from brainspec.lower_network import lower_coupling, lower_stimuli
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
@@ -53,23 +55,31 @@ log = logging.getLogger(__name__)
 _PROGRAMS: dict[str, Program] = {}
 #: how many lowered programs are kept (oldest dropped first)
 MAX_PROGRAMS = 128
-_STRUCTURE_FIELDS = ("name", "equation", "arguments")
+#: the fields of a model that never shape its program: runtime values and prose (every other
+#: field does, so one added later keys the cache too)
+_VALUE_FIELDS = frozenset(
+    {"value", "default", "initial_value", "description", "label", "references", "model_type"}
+)
 
 
 def _structure(dynamics) -> dict:
-    """What a program depends on: names, equations and flags, not values or descriptions."""
-    data = dynamics.to_data()
-    for key in ("description", "references", "model_type"):
-        data.pop(key, None)
-    for section, entries in data.items():
+    """What a program depends on: the model's data without its values and prose."""
+
+    def fields(entry):
+        return {k: v for k, v in entry.items() if k not in _VALUE_FIELDS}
+
+    data = fields(dynamics.to_data())
+    for section, entries in data.items():  # name -> entry: drop the entries' value fields
         if isinstance(entries, dict):
             data[section] = {
-                name: {k: v for k, v in entry.items() if k in _STRUCTURE_FIELDS}
+                name: fields(entry) if isinstance(entry, dict) else entry
                 for name, entry in entries.items()
             }
     modes = dynamics.number_of_modes
     for name, p in dynamics.parameters.items():  # scalar, per mode or matrix: other programs
-        data["parameters"][name]["shape"] = parameter_shape(p.value, modes)
+        data.setdefault("parameters", {}).setdefault(name, {})["shape"] = parameter_shape(
+            p.value, modes
+        )
     return data
 
 
@@ -251,10 +261,13 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
     indptr = np.searchsorted(targets, np.arange(n + 1)).astype(np.int64)
     overrides = overrides or {}
     speed = overrides.get("network.conduction_speed", np.array([net.conduction_speed]))
-    if np.any(np.asarray(speed) <= 0):
+    speed = np.asarray(speed, dtype=float)
+    if np.any(speed <= 0):
         raise SpecError("network.conduction_speed must be positive")
     edge_lengths = lengths[targets, sources][:, None]
-    delays = np.rint(edge_lengths / np.asarray(speed)[None, :] / dt).astype(np.int64)
+    rows = coupling.history_states if coupling is not None else ()
+    _check_history(edge_lengths, speed, dt, max(len(rows), 1), n, batch)
+    delays = np.rint(edge_lengths / speed[None, :] / dt).astype(np.int64)
     delays = np.ascontiguousarray(np.broadcast_to(delays, (targets.size, batch)))
 
     def values(params, prefix: str) -> np.ndarray:
@@ -287,6 +300,39 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
         stimulus_params=stim_params,
         stimulus_weights=stim_weights,
     )
+
+
+def _check_history(edge_lengths, speed, dt: float, n_history: int, n: int, batch: int) -> None:
+    """Refuse a delay history that would not fit the memory budget, before anything of its size
+    is allocated: the backends keep ``horizon = longest delay + 1`` steps of the ``n_history``
+    coupling variables for every node and member (float64), and the delays are one integer per
+    edge and member."""
+    if not edge_lengths.size:
+        return
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        longest = float(np.rint(edge_lengths.max() / speed.min() / dt))  # = the delays' max
+    horizon = int(longest) + 1 if np.isfinite(longest) else math.inf
+    nbytes = (horizon * n_history * n + edge_lengths.size) * batch * 8
+    sizes = [(horizon, "step"), (n_history, "coupling variable"), (n, "node")]
+    if batch > 1:
+        sizes.append((batch, "member"))
+    fix = (
+        f"a shorter longest delay (now {longest:g} steps of {dt:g}): shorter tract lengths "
+        f"(the longest is {float(edge_lengths.max()):g}), a larger conduction_speed (now "
+        f"{float(speed.min()):g}) or a larger step_size"
+    )
+    if batch > 1:
+        fix += ", fewer members per chunk (the exploration's chunk_size)"
+    check_memory(nbytes, f"the delay history of the network ({dimensions(*sizes)})", fix)
+
+
+def _check_run(plan: RunPlan, keep_nonfinite: bool) -> None:
+    """Refuse a run whose trace would not fit the memory budget, before compiling or allocating
+    anything: the float64 trace, the mask of :func:`check_finite` (a byte a number), the copy
+    the labelled result makes of a one-node trace (it drops the node axis) and the times."""
+    one_node = plan.batch_shape[0] == 1
+    per_number = 8 + (0 if keep_nonfinite else 1) + (8 if one_node else 0)
+    check_trace(plan, per_number=per_number, per_row=8)
 
 
 def _method_name(method: str) -> str:
@@ -422,6 +468,7 @@ def run_experiment(
         trace, plan = simulate_adaptive(experiment, engine)
     else:
         plan = make_plan(experiment)
+        _check_run(plan, keep_nonfinite)
         engine = get_backend(backend, plan=plan)
         log.info("running %s with backend %s", experiment.dynamics.name, engine.NAME)
         with _progress_bar(plan, progress) as plan.progress:

@@ -193,6 +193,6 @@ def test_user_x64_flag_unchanged(spring):
 def test_render_source(spring):
     plan = make_plan(_experiment(spring))
     text = jax_backend.render_source(plan.kernel)
-    assert "def step(" in text and "x_next = " in text and "v_next = " in text
+    assert "def step(" in text and "next_u_x = " in text and "next_u_v = " in text
     assert "def scan_chunk(" in text and "lax.scan" in text
     compile(text, "<render>", "exec")

@@ -100,7 +100,7 @@ def test_render_shows_the_drivers_and_the_block_loop_vectorises(tmp_path, monkey
     monkeypatch.setattr(lv, "_CACHE", {})
     exp = experiment(Dynamics.from_db("JansenRit"), dt=0.1, duration=1.0)
     text = exp.render("llvm")
-    assert text.startswith("; brainspec llvm kernel: program JansenRit, method Heun")
+    assert text.startswith("; brainspec llvm kernel: method Heun")
     for driver in ("integrate_serial", "integrate_block", "stats_block"):
         assert f'define void @"{driver}"' in text
     assert "integrate_network" not in text  # no network: not its driver

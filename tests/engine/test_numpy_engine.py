@@ -244,8 +244,8 @@ def test_derived_parameters_and_functions_run():
 
 def test_render_numpy_source(spring):
     text = workshop_experiment(spring).render("numpy")
-    assert "def step(x, v, k, m, t, dt):" in text
-    assert "dv = -k*x/m" in text or "dv = -(k*x)/m" in text or "dv = -k*x*(1.0/m)" in text
+    assert "def step(u_x, u_v, u_k, u_m, t, dt):" in text  # user names mangled: u_<name>
+    assert "d_u_v = -u_k*u_x/u_m" in text
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba", "jax", "llvm"])

@@ -135,7 +135,7 @@ def test_lsoda_exact_jacobian_with_abs_and_minmax():
         }
     )
     source = jacobian_source(lower(d))
-    assert source is not None and "sign(x)" in source and "DiracDelta" not in source
+    assert source is not None and "sign(u_x)" in source and "DiracDelta" not in source
     lsoda = _experiment(d, "lsoda", dt=0.1, duration=5.0).run("numpy").integration.data
     dopri = _experiment(d, "dopri5", dt=0.1, duration=5.0).run("numpy").integration.data
     np.testing.assert_allclose(lsoda.values, dopri.values, atol=1e-6)

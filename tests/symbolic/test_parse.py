@@ -441,7 +441,7 @@ def test_large_but_reasonable_constants_are_fine():
         # sympy simplifies nested constants exponentially slowly
         ("log(" * 40 + "7" + ")" * 40, "constant expression nested too deeply"),
         ("abs(sqrt(asin(5) - 3) - 3)", "constant expression nested too deeply"),
-        ("sqrt(" * 40 + "7" + " - 3)" * 40, "constant expression nested too deeply"),
+        ("sqrt(" * 25 + "7" + " - 3)" * 25, "constant expression nested too deeply"),
         ("sqrt(" * 40 + "7" + ")" * 40, None),  # sympy flattens this to 7**(1/2**40)
         # slow in sympy when evaluated: built unevaluated, so they are fast
         ("min(" + ", ".join(f"x{i} + {i}" for i in range(1500)) + ")", None),

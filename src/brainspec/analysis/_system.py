@@ -122,8 +122,10 @@ class Setting:
         if key not in _COMPILED:
             if len(_COMPILED) >= _CACHE_SIZE:
                 _COMPILED.pop(next(iter(_COMPILED)))
-            f = sympy.lambdify(self.symbols, list(self.exprs), modules="numpy")
-            j = sympy.lambdify(self.symbols, list(self.jacobian_exprs), modules="numpy")
+            f = sympy.lambdify(self.symbols, list(self.exprs), modules="numpy", dummify=True)
+            j = sympy.lambdify(
+                self.symbols, list(self.jacobian_exprs), modules="numpy", dummify=True
+            )
             _COMPILED[key] = (f, j)
         return _COMPILED[key]
 

@@ -12,6 +12,10 @@ written per state variable (unrolled), with every function called by a bare name
 jax arrays (vectorised over nodes and batch members), or numba scalars inside compiled loops. So
 every backend does the same arithmetic in the same order, which is why they agree to rounding.
 
+Names: the generated text holds user text only as identifiers, each mangled by
+:func:`code_name` into a namespace (``u_<name>``) that nothing generated can enter; names,
+descriptions and every other string of a specification stay out of the code.
+
 Noise increments ``w_<state>`` are ``sigma * dW`` (``dW ~ N(0, dt)``), drawn on the host. The
 stochastic forms are Euler-Maruyama and stochastic Heun (additive), or Heun's Stratonovich form
 ``X + dt/2 (f(X) + f(X1)) + 1/2 (g(X) + g(X1)) w`` with ``X1 = X + dt f(X) + g(X) w``.
@@ -22,35 +26,46 @@ Examples
 >>> from brainspec.lower import lower
 >>> d = Dynamics(state_variables={"x": {"equation": "-a*x"}}, parameters={"a": {"value": 1.0}})
 >>> print(kernel_source(KernelSpec(lower(d), "Euler")))  # doctest: +NORMALIZE_WHITESPACE
-# brainspec kernel: program Dynamics, method Euler, noise none
-def dfun(x, a, t):
-    dx = -a*x
-    return (dx,)
+# brainspec kernel: method Euler, noise none
+def dfun(u_x, u_a, t):
+    d_u_x = -u_a*u_x
+    return (d_u_x,)
 <BLANKLINE>
-def outputs(x, a, t):
+def outputs(u_x, u_a, t):
     return ()
 <BLANKLINE>
-def step(x, a, t, dt):
-    k0_x, = dfun(x, a, t)
-    x_next = x + dt*k0_x
-    return (x_next,)
+def step(u_x, u_a, t, dt):
+    k0_u_x, = dfun(u_x, u_a, t)
+    next_u_x = u_x + dt*k0_u_x
+    return (next_u_x,)
 """
 
 from __future__ import annotations
 
-import hashlib
+import keyword
+import re
+import unicodedata
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import cached_property
 
 import sympy
 from sympy.core.function import AppliedUndef
 from sympy.printing.str import StrPrinter
 
-from brainspec.errors import SpecError
-from brainspec.lower import Program
-from brainspec.lower_network import NODES, CouplingProgram, StimulusTerm
+from brainspec.errors import SpecError, refuse_deep_nesting
+from brainspec.lower import Program, Temporary, structure_key
+from brainspec.lower_network import GX, NODES, CouplingProgram, StimulusTerm
+from brainspec.symbolic.model import SOFT_KEYWORDS, TIME
 
-__all__ = ["NAMESPACE_NAMES", "KernelPrinter", "KernelSpec", "argument_names", "kernel_source"]
+__all__ = [
+    "NAMESPACE_NAMES",
+    "KernelPrinter",
+    "KernelSpec",
+    "argument_names",
+    "code_name",
+    "kernel_source",
+]
 
 #: names every backend namespace must define
 NAMESPACE_NAMES = (
@@ -67,34 +82,68 @@ _FUNCTION_NAMES = {
 }  # fmt: skip
 
 
-_RESERVED = frozenset(
-    {"t", "dt", "dfun", "gfun", "step", "outputs", "coupling_pre", "coupling_post", "integrate",
-     "integrate_serial", "integrate_stats", "integrate_network", "run_blocks", "scan_chunk"}
-)  # fmt: skip
+def code_name(name: str) -> str:
+    """The identifier of the user name ``name`` in generated code.
 
+    Every user name is mangled into a namespace of its own: ``x`` is ``u_x``, and an element of
+    a per-mode quantity, ``xi[0]`` (``A[0,1]``), is ``u0_xi`` (``u0_1_A``). Nothing the generator
+    writes itself (function and driver names, locals, the backend namespaces, Python's builtins)
+    starts with ``u_`` or with ``u`` and a digit, so no user name can reach a generated one, and
+    the map is one-to-one (an identifier never starts with a digit). The name is folded to
+    Unicode NFKC, as Python folds identifiers. Anything that is not an identifier is refused:
+    user text reaches code only as names that have been checked.
 
-def _safe(name: str) -> str:
-    """A user name as a code identifier that cannot clash with the namespace or our locals.
-
-    Elements of per-mode quantities (``xi[0]``, ``A[0,1]``) become ``_v_xi__0``, ``_v_A__0_1``.
+    Examples
+    --------
+    >>> code_name("x"), code_name("s1_x"), code_name("xi[0]"), code_name("A[0,1]")
+    ('u_x', 'u_s1_x', 'u0_xi', 'u0_1_A')
+    >>> code_name("x = 1; import os")
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: 'x = 1; import os' cannot be a name in generated code
+      hint: a name is letters, digits and _, does not start with a digit and is no Python keyword
     """
-    if "[" in name:
-        base, index = name[:-1].split("[")
-        return f"_v_{base}__{index.replace(',', '_')}"
-    if (
-        name in NAMESPACE_NAMES
-        or name in _RESERVED
-        or name.startswith(("_", "k0_", "k1_", "k2_", "k3_", "stimulus_", "u_"))
-    ):
-        return f"u_{name}"
-    return name
+    base, index = name, ""
+    match = _ELEMENT.fullmatch(name)
+    if match is not None:
+        base, index = match["base"], match["index"].replace(" ", "").replace(",", "_")
+    base = unicodedata.normalize("NFKC", base)
+    if not base.isidentifier() or keyword.iskeyword(base) or base in SOFT_KEYWORDS:
+        raise SpecError(
+            f"{name!r} cannot be a name in generated code",
+            hint="a name is letters, digits and _, does not start with a digit and is no "
+            "Python keyword",
+        )
+    return f"u{index}_{base}"
+
+
+#: an element of a per-mode quantity: ``xi[0]``, ``A[0,1]``
+_ELEMENT = re.compile(r"(?P<base>[^\[\]]+)\[(?P<index>[0-9]+(?:, ?[0-9]+)*)\]")
+
+
+#: the most terms of a sum (or arguments of min, max, and, or) written as one flat chain; wider
+#: ones are written as balanced groups, so that the code nests ``log(n)`` deep, not ``n``
+#: (a compiler walking a chain of hundreds of terms would exhaust Python's recursion limit)
+WIDE = 32
 
 
 class KernelPrinter(StrPrinter):
     """Prints sympy expressions as code over the backend namespace (see the module docstring)."""
 
+    def _print_Add(self, expr, order=None):
+        terms = self._as_ordered_terms(expr, order=order)
+        if len(terms) <= WIDE:
+            return super()._print_Add(expr, order=order)
+        size = -(-len(terms) // WIDE)  # at most WIDE groups of at most `size` terms
+        groups = [
+            sympy.Add(*terms[i : i + size], evaluate=False) for i in range(0, len(terms), size)
+        ]
+        return " + ".join(f"({self._print_Add(group, order='none')})" for group in groups)
+
     def _print_Symbol(self, expr):
-        return expr.name if expr.name.startswith("_t") or expr.name == "t" else _safe(expr.name)
+        if isinstance(expr, Temporary):
+            return expr.name
+        return "t" if expr.name == TIME else code_name(expr.name)
 
     def _print_Float(self, expr):
         return repr(float(expr))
@@ -127,7 +176,7 @@ class KernelPrinter(StrPrinter):
     def _print_Function(self, expr):
         name = type(expr).__name__
         if isinstance(expr, AppliedUndef):  # a user function, generated beside the kernel
-            return f"{_safe(name)}({', '.join(self._print(a) for a in expr.args)})"
+            return f"{code_name(name)}({', '.join(self._print(a) for a in expr.args)})"
         if name not in _FUNCTION_NAMES:
             raise SpecError(f"cannot compile the function '{name}'", hint="inline user functions")
         return f"{_FUNCTION_NAMES[name]}({', '.join(self._print(a) for a in expr.args)})"
@@ -140,6 +189,11 @@ class KernelPrinter(StrPrinter):
         return f"heaviside({self._print(expr.args[0])}, {self._print(h0)})"
 
     def _fold(self, name, args):
+        """``name(name(a, b), c)``, left to right; beyond :data:`WIDE` arguments, a balanced
+        tree of calls (the same value: ``name`` is associative)."""
+        if len(args) > WIDE:
+            half = len(args) // 2
+            return f"{name}({self._fold(name, args[:half])}, {self._fold(name, args[half:])})"
         text = self._print(args[0])
         for arg in args[1:]:
             text = f"{name}({text}, {self._print(arg)})"
@@ -198,21 +252,18 @@ class KernelSpec:
     coupling: CouplingProgram | None = None
     stimuli: tuple[StimulusTerm, ...] = ()
 
-    @property
+    @cached_property
     def key(self) -> str:
-        """Identifies the generated source (for compile caches)."""
-        net = self.coupling.key if self.coupling is not None else "-"
-        stim = hashlib.sha256(repr(self.stimuli).encode()).hexdigest()[:12] if self.stimuli else "-"
-        return (
-            f"{self.program.key}-{self.method}-{self.noise}-{self.noise_states}-{self.clamp}"
-            f"-{net}-{stim}"
-        )
+        """:func:`~brainspec.lower.structure_key` of everything the kernel is made from: the
+        program (all equations, user functions, derived quantities), method, noise, clamps,
+        coupling and stimuli. Every compile cache keys by it."""
+        return structure_key(self)
 
 
 def argument_names(program: Program) -> list[str]:
     """The leading arguments of every generated function: states, parameters, inputs, ``t``."""
     names = [*program.states, *program.parameters, *program.coupling_inputs]
-    return [_safe(n) for n in names] + ["t"]
+    return [code_name(n) for n in names] + ["t"]
 
 
 def _tuple(items: list[str]) -> str:
@@ -238,6 +289,7 @@ def _combination(coefficients, names: list[str]) -> str:
     return terms[0] if len(terms) == 1 else "(" + " + ".join(terms) + ")"
 
 
+@refuse_deep_nesting
 def kernel_source(spec: KernelSpec) -> str:
     """The generated source for ``spec`` (see the module docstring)."""
     from brainspec.integrators.tableaux import tableau
@@ -245,14 +297,14 @@ def kernel_source(spec: KernelSpec) -> str:
     prog = spec.program
     printer = KernelPrinter()
     args = argument_names(prog)
-    states = [_safe(s) for s in prog.states]
+    states = [code_name(s) for s in prog.states]
     temps = [f"{printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in prog.assignments]
-    lines = [f"# brainspec kernel: program {prog.name}, method {spec.method}, noise {spec.noise}"]
+    lines = [f"# brainspec kernel: method {spec.method}, noise {spec.noise}"]
     for name, fargs, body in prog.functions:
         lines += _scalar_function(
-            _safe(name), [printer.doprint(a) for a in fargs], printer.doprint(body)
+            code_name(name), [printer.doprint(a) for a in fargs], printer.doprint(body)
         )
-    dnames = [f"d{s}" for s in states]
+    dnames = [f"d_{s}" for s in states]
     body = temps + [
         f"{n} = {printer.doprint(e)}" for n, e in zip(dnames, prog.derivatives, strict=True)
     ]
@@ -263,7 +315,7 @@ def kernel_source(spec: KernelSpec) -> str:
         gexprs = [prog.noise[i] for i in spec.noise_states]
         body = temps + [f"{n} = {printer.doprint(e)}" for n, e in zip(gnames, gexprs, strict=True)]
         lines += _function("gfun", args, body, gnames)
-    onames = [f"o_{_safe(n)}" for n, _ in prog.outputs]
+    onames = [f"o_{code_name(n)}" for n, _ in prog.outputs]
     body = (temps if onames else []) + [
         f"{n} = {printer.doprint(e)}" for n, (_, e) in zip(onames, prog.outputs, strict=True)
     ]
@@ -299,8 +351,8 @@ def kernel_source(spec: KernelSpec) -> str:
         if spec.noise == "multiplicative" and noisy:
             body.append(f"{', '.join(f'g0_{s}' for s in noisy)}, = {call('gfun', states, 't')}")
         for i, s in enumerate(states):
-            body.append(f"{s}_next = f_{s}{noise_term(s, ['g0'])}")
-            body += clamp(f"{s}_next", i)
+            body.append(f"next_{s} = f_{s}{noise_term(s, ['g0'])}")
+            body += clamp(f"next_{s}", i)
     else:
         tab = tableau(spec.method)
         if spec.noise != "none" and not tab.stochastic:
@@ -329,9 +381,9 @@ def kernel_source(spec: KernelSpec) -> str:
         g_names = ["g0", "g1"] if tab.stages > 1 else ["g0"]
         for j, s in enumerate(states):
             combo = _combination(tab.b, [f"k{m}_{s}" for m in range(tab.stages)])
-            body.append(f"{s}_next = {s} + dt*{combo}{noise_term(s, g_names)}")
-            body += clamp(f"{s}_next", j)
-    lines += _function("step", step_args, body, [f"{s}_next" for s in states])
+            body.append(f"next_{s} = {s} + dt*{combo}{noise_term(s, g_names)}")
+            body += clamp(f"next_{s}", j)
+    lines += _function("step", step_args, body, [f"next_{s}" for s in states])
     lines += _network_functions(spec, printer)
     return "\n".join(lines).rstrip() + "\n"
 
@@ -341,15 +393,15 @@ def _network_functions(spec: KernelSpec, printer: KernelPrinter) -> list[str]:
     lines: list[str] = []
     cp = spec.coupling
     if cp is not None:
-        params = [_safe(p) for p in cp.parameters]
-        pre_args = [_safe(a) for a in cp.pre_args]
+        params = [code_name(p) for p in cp.parameters]
+        pre_args = [code_name(a) for a in cp.pre_args]
         lines += _scalar_function("coupling_pre", [*pre_args, *params], printer.doprint(cp.pre))
-        nodes = [] if NODES in cp.parameters else [NODES]
+        nodes = [] if NODES in cp.parameters else [code_name(NODES)]
         lines += _scalar_function(
-            "coupling_post", ["gx", *params, *nodes], printer.doprint(cp.post)
+            "coupling_post", [code_name(GX), *params, *nodes], printer.doprint(cp.post)
         )
     for k, stim in enumerate(spec.stimuli):
-        args = ["t", *(_safe(p) for p in stim.parameters)]
+        args = ["t", *(code_name(p) for p in stim.parameters)]
         lines += _scalar_function(f"stimulus_{k}", args, printer.doprint(stim.expression))
     return lines
 

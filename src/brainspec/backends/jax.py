@@ -106,7 +106,7 @@ def render_source(kernel: KernelSpec) -> str:
     >>> from brainspec.lower import lower
     >>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
     >>> text = render_source(KernelSpec(lower(d), "Euler"))
-    >>> "def step(x, t, dt):" in text, "lax.scan(body" in text
+    >>> "def step(u_x, t, dt):" in text, "lax.scan(body" in text
     (True, True)
     """
     return kernel_source(kernel) + "\n\n" + SCAN_WRAPPER
@@ -120,7 +120,7 @@ def compile_kernel(kernel: KernelSpec) -> dict:
     """The generated functions (and ``scan_chunk``) of a kernel in the jax namespace (cached)."""
     if kernel.key not in _SCOPES:
         scope = namespace()
-        code = compile(render_source(kernel), f"<brainspec jax {kernel.program.name}>", "exec")
+        code = compile(render_source(kernel), f"<brainspec jax kernel {kernel.key}>", "exec")
         exec(code, scope)  # our own generated code
         _SCOPES[kernel.key] = scope
     return _SCOPES[kernel.key]

@@ -47,7 +47,7 @@ from llvmlite import ir
 from brainspec.backends.codegen import KernelSpec, kernel_source
 from brainspec.backends.inline import inlined_statements
 from brainspec.backends.members import STATISTICS
-from brainspec.errors import SpecError
+from brainspec.errors import SpecError, refuse_deep_nesting
 
 __all__ = ["BLOCK", "DRIVERS", "LIBM", "render_module"]
 
@@ -531,6 +531,7 @@ def _network_driver(module, kernel: KernelSpec, source: str) -> None:
     b.ret_void()
 
 
+@refuse_deep_nesting
 def render_module(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> ir.Module:
     """The LLVM module of ``kernel``'s ``drivers`` (``stats_block`` keeping ``statistics``);
     by default ``integrate_network`` for networks and stimuli, else the other three."""
@@ -538,7 +539,7 @@ def render_module(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> ir
     if drivers is None:
         drivers = ("integrate_network",) if network else DRIVERS[:3]
     source = kernel_source(kernel)
-    module = ir.Module(name=f"brainspec {kernel.program.name} {kernel.method} {kernel.noise}")
+    module = ir.Module(name=f"brainspec kernel {kernel.key}")
     kept = tuple(s for s in STATISTICS if s in statistics)
     if {"integrate_block", "stats_block"} & set(drivers):
         _define_vexp(module)

@@ -26,9 +26,10 @@ Caching
     Compiled modules are kept in memory by ``kernel.key``. On disk, the module text is written
     once (atomically) to ``<root>/numba/<hash of the text>.py``, where ``<root>`` is
     ``$BRAINSPEC_CACHE_DIR``, else ``$XDG_CACHE_HOME/brainspec``, else ``~/.cache/brainspec``;
-    it is imported from there, so numba's own cache (``cache=True``, in ``__pycache__`` beside
-    it) spares the compilation in later processes. Where the directory cannot be written, the
-    module is compiled in memory instead.
+    it is run from there, so numba's cache (``cache=True``, in ``__pycache__`` beside it) spares
+    the compilation in later processes. That cache is checked
+    (:mod:`brainspec.backends.numba_cache`): a damaged file is compiled again, with a warning.
+    Where the directory cannot be written, the module is compiled in memory instead.
 
 Examples
 --------
@@ -44,21 +45,22 @@ Examples
 from __future__ import annotations
 
 import hashlib
-import importlib.util
+import logging
 import math
 import sys
+import types as pytypes
 from pathlib import Path
 
 import numba
 import numpy as np
 from llvmlite import ir
-from numba import njit
 from numba.core import types
 from numba.extending import intrinsic
 
 from brainspec.backends import members as members_
 from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec
 from brainspec.backends.diskcache import backend_dir, write_once
+from brainspec.backends.numba_cache import check_module, checked_jit
 from brainspec.backends.numba_source import BLOCK, STATISTICS, render_source
 from brainspec.integrators.plan import RunPlan
 
@@ -79,7 +81,9 @@ __all__ = [
 
 NAME = "numba"
 
-_scalar = njit(cache=True, error_model="numpy")
+logger = logging.getLogger(__name__)
+
+_scalar = checked_jit(error_model="numpy")
 
 
 # -- exp: branch-free, so that loops over members vectorise --------------------------------------
@@ -244,24 +248,37 @@ def cache_dir() -> Path:
 
 
 def _load(text: str) -> dict:
-    """Import the module ``text`` from the disk cache (or, failing that, from memory)."""
+    """The namespace of the module ``text``: imported from the disk cache, its functions on
+    numba's checked cache (:mod:`brainspec.backends.numba_cache`), or, where the cache cannot be
+    written, compiled in memory."""
     name = f"brainspec_numba_{hashlib.sha256(text.encode()).hexdigest()[:32]}"
     if name in sys.modules:
         return vars(sys.modules[name])
     path = cache_dir() / f"{name}.py"
     try:
         write_once(path, text)
-    except OSError:
-        scope = {"__name__": name}
-        exec(compile(text, f"<brainspec numba {name}>", "exec"), scope)  # our generated code
-        return scope
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
+        namespace = _execute(name, text, str(path), register=True)
+    except (OSError, RuntimeError) as err:  # RuntimeError: numba found nowhere to cache
+        if isinstance(err, RuntimeError) and "cannot cache" not in str(err):
+            raise
+        logger.info("numba module %s compiles in memory: %s", name, err)
+        return _execute(name, text, f"<brainspec numba {name}>", register=False)
+    check_module(namespace)
+    return namespace
+
+
+def _execute(name: str, text: str, filename: str, register: bool) -> dict:
+    """Run the module ``text`` (compiled from source, never from a ``.pyc`` that could be
+    damaged) as module ``name`` whose file is ``filename``; ``register`` puts it in
+    ``sys.modules`` (numba's cache looks it up there)."""
+    module = pytypes.ModuleType(name)
+    if register:
+        module.__file__ = filename
+        sys.modules[name] = module
     try:
-        spec.loader.exec_module(module)
+        exec(compile(text, filename, "exec"), vars(module))  # our generated code
     except BaseException:
-        del sys.modules[name]
+        sys.modules.pop(name, None)
         raise
     return vars(module)
 

@@ -77,7 +77,7 @@ _SCALAR_CACHE: dict[str, dict] = {}
 def _compile_scalar(kernel) -> dict:
     if kernel.key not in _SCALAR_CACHE:
         scope = scalar_namespace()
-        code = compile(kernel_source(kernel), f"<brainspec scalar {kernel.program.name}>", "exec")
+        code = compile(kernel_source(kernel), f"<brainspec scalar kernel {kernel.key}>", "exec")
         exec(code, scope)  # our own generated code
         _SCALAR_CACHE[kernel.key] = scope
     return _SCALAR_CACHE[kernel.key]
@@ -122,7 +122,7 @@ def compile_kernel(kernel) -> dict:
     if kernel.key not in _CACHE:
         scope = namespace()
         exec(
-            compile(kernel_source(kernel), f"<brainspec numpy {kernel.program.name}>", "exec"),
+            compile(kernel_source(kernel), f"<brainspec numpy kernel {kernel.key}>", "exec"),
             scope,
         )
         _CACHE[kernel.key] = scope

@@ -3,10 +3,25 @@
 Members run in chunks (``exploration.chunk_size``, or as many as fit ``memory_budget`` bytes of
 trace); each chunk is one batched run on the chosen backend. With ``client`` (a
 ``dask.distributed.Client``, any deployment) chunks become tasks and are gathered into the same
-result. With ``store`` (a Zarr directory) each finished chunk is written at once under a key
-derived from the experiment's hash, so an interrupted sweep resumes where it stopped. A member
-that fails (non-finite state, or an error in its chunk) is recorded with the reason; the others
-are kept.
+result. With ``store`` (a Zarr directory, :mod:`brainspec.explore.store`) each finished chunk is
+written at once, member by member, under a key derived from the experiment's hash, so an
+interrupted sweep resumes where it stopped, with any chunk size.
+
+Two kinds of failure are kept apart, both listed in the result's ``failures`` as ``{"member",
+"reason", "lost"}``:
+
+- a member that *failed* (its state became non-finite, or an adaptive solver gave up) is a
+  result: its numbers are ``NaN``, the reason says where it went wrong, a store keeps it as done
+  and a resumed sweep does not run it again (``"lost": False``);
+- a chunk that was *lost* (its Dask task raised or its worker died, past :data:`TASK_RETRIES`
+  and Dask's ``distributed.scheduler.allowed-failures``; in a local sweep, its run raised) has
+  no numbers. Its members come back as ``NaN`` with ``"lost": True`` and a reason that says so; a
+  store does not mark them done, so running again with the same store computes only them.
+
+A :class:`~brainspec.SpecError` (a mistake in the specification, the same for every chunk)
+stops the sweep instead. Results never depend on the chunk size, the worker or the thread
+count: each member draws its noise from its own stream (seeded by the experiment's seed and the
+member's index), and ``backend="auto"`` is resolved once for the whole sweep.
 
 Examples
 --------
@@ -25,6 +40,8 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import logging
 import sys
 from dataclasses import dataclass, field
@@ -35,22 +52,47 @@ from brainspec.errors import SpecError, did_you_mean
 from brainspec.explore.reduce import ChunkSink, kept_shape
 from brainspec.explore.sweeps import members_of
 
-__all__ = ["DEFAULT_MEMORY_BUDGET", "ChunkResult", "run_chunk", "run_exploration"]
+__all__ = ["DEFAULT_MEMORY_BUDGET", "TASK_RETRIES", "ChunkResult", "run_chunk", "run_exploration"]
 
 log = logging.getLogger(__name__)
 
 #: bytes of trace one chunk may hold while it runs
 DEFAULT_MEMORY_BUDGET = 256 * 2**20
 
+#: times Dask runs a chunk's task again after it raised, before its members count as lost (a
+#: worker that dies is retried by Dask itself, ``distributed.scheduler.allowed-failures`` times)
+TASK_RETRIES = 1
+
 
 @dataclass
 class ChunkResult:
-    """What one chunk of members produced: kept data ``(members, ...)`` and failures."""
+    """What one chunk of members ``start:stop`` produced: kept data ``(members, ...)`` and
+    failures; ``lost`` says why a chunk has no numbers at all (``None`` when it ran).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ChunkResult(0, 2, np.zeros((2, 1))).lost is None
+    True
+    """
 
     start: int
     stop: int
     data: np.ndarray
     failures: list[dict] = field(default_factory=list)
+    lost: str | None = None
+
+
+def _lost(start: int, stop: int, shape: tuple, why: str, stored: bool) -> ChunkResult:
+    """Members ``start:stop`` as a chunk that has no numbers, with a reason that says so."""
+    again = (
+        "running again with the same store computes them"
+        if stored
+        else "run again to compute them (with a store, a rerun computes only lost members)"
+    )
+    reason = f"lost: the run of members {start}:{stop} failed ({why}); {again}"
+    failures = [{"member": m, "reason": reason, "lost": True} for m in range(start, stop)]
+    return ChunkResult(start, stop, np.full((stop - start, *shape), np.nan), failures, why)
 
 
 def _exploration(experiment, name: str):
@@ -63,7 +105,25 @@ def _exploration(experiment, name: str):
 
 def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) -> ChunkResult:
     """Run members ``start:stop`` of exploration ``name`` as one batch (one batch per step size
-    when the integration step is swept)."""
+    when the integration step is swept).
+
+    Members that go non-finite (or that an adaptive solver gives up on) are failures of the
+    result; an error of the run itself is raised (its caller records the chunk as lost).
+
+    Examples
+    --------
+    >>> from brainspec import Dynamics, SimulationExperiment
+    >>> from brainspec.schema import Exploration, ExplorationAxis
+    >>> d = Dynamics(state_variables={"x": {"equation": "a*x**2", "initial_value": 1.0}},
+    ...              parameters={"a": {"value": 1.0}})
+    >>> exp = SimulationExperiment(dynamics=d)
+    >>> exp.integration.step_size, exp.integration.duration = 0.01, 2.0
+    >>> exp.explorations["a"] = Exploration(
+    ...     space=ExplorationAxis(parameter="a", explored_values=[-1.0, 0.0, 2.0]), keep=["final"])
+    >>> chunk = run_chunk(exp, "a", 1, 3, "numpy", None)
+    >>> chunk.data[:, 0, 0, 0].tolist(), [f["member"] for f in chunk.failures]
+    ([1.0, nan], [2])
+    """
     exploration = _exploration(experiment, name)
     members = members_of(experiment, exploration)
     everyone = np.arange(start, stop)
@@ -103,25 +163,18 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
     integ = experiment.integration
     adaptive = integ.method.lower() if integ.is_adaptive else None
     engine = get_backend(backend, plan=plan, adaptive=adaptive)  # a SpecError stops the sweep
-    try:
-        if adaptive:
-            from brainspec.integrators.adaptive import solve_members
+    # an error of the run is raised: the chunk is lost (run_exploration records it so)
+    if adaptive:
+        from brainspec.integrators.adaptive import solve_members
 
-            trace, solver_failures = solve_members(plan, engine, integ.rel_tol, integ.abs_tol)
-            sink(0, trace)
-        elif (
-            sink.streams_statistics_only
-            and plan.network is None
-            and hasattr(engine, "simulate_stats")
-        ):
-            sink.take_stats(engine.simulate_stats(plan, sink.statistics))  # in the kernel
-        else:
-            engine.simulate(plan)
-    except Exception as err:  # recorded per member, the sweep goes on
-        reason = f"{type(err).__name__}: {err}"
-        failures = [{"member": int(i), "reason": reason} for i in index]
-        shape = kept_shape(exploration, plan)
-        return _result(index, np.full((len(index), *shape), np.nan), failures)
+        trace, solver_failures = solve_members(plan, engine, integ.rel_tol, integ.abs_tol)
+        sink(0, trace)
+    elif (
+        sink.streams_statistics_only and plan.network is None and hasattr(engine, "simulate_stats")
+    ):
+        sink.take_stats(engine.simulate_stats(plan, sink.statistics))  # in the kernel
+    else:
+        engine.simulate(plan)
     kept = sink.kept()
     states, times = plan.kernel.program.states, plan.times()
     reasons = {
@@ -132,12 +185,10 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
     reasons |= solver_failures  # an adaptive solver's own words, where it gave up
     for member in reasons:
         kept[member] = np.nan
-    failures = [{"member": int(index[m]), "reason": reasons[m]} for m in sorted(reasons)]
-    return _result(index, kept, failures)
-
-
-def _result(index, data: np.ndarray, failures: list[dict]) -> ChunkResult:
-    return ChunkResult(int(index[0]), int(index[-1]) + 1, data, failures)
+    failures = [
+        {"member": int(index[m]), "reason": reasons[m], "lost": False} for m in sorted(reasons)
+    ]
+    return ChunkResult(int(index[0]), int(index[-1]) + 1, kept, failures)
 
 
 def _run_chunk_task(experiment_yaml: str, name: str, start: int, stop: int, backend: str, seed):
@@ -149,18 +200,38 @@ def _run_chunk_task(experiment_yaml: str, name: str, start: int, stop: int, back
 
 
 def _chunk_size(exploration, experiment, memory_budget: int) -> int:
-    """Members per chunk: what fits the budget of kept rows (reductions need only a few)."""
+    """Members per chunk: as many as fit ``memory_budget`` bytes (and never more than the
+    memory budget of :mod:`brainspec.budget`) of what a member holds while its chunk runs: its
+    kept rows (a few running statistics for reductions), its whole trace where that is held
+    (``dominant_frequency``, adaptive solvers) and, in a network with delays, its delay history
+    and delays."""
     if exploration.chunk_size is not None:
         return exploration.chunk_size
-    integ = experiment.integration
-    rows = max(1, round(integ.duration / integ.step_size))
-    if exploration.reductions and "dominant_frequency" not in exploration.reductions:
-        rows = len(exploration.reductions) + 8  # running statistics
-    elif not exploration.reductions:
-        rows = -(-rows // exploration.subsample)
-    per_member = rows * len(experiment.dynamics.state_variables) * 8
-    per_member *= experiment.network.number_of_nodes
-    return max(1, memory_budget // per_member)
+    from brainspec.budget import memory_limit
+    from brainspec.lower_network import lower_coupling
+    from brainspec.symbolic.modes import per_mode
+
+    integ, net, d = experiment.integration, experiment.network, experiment.dynamics
+    swept = [a.values() for a in exploration.axes if a.integration == "step_size"]
+    dt = min(min(v) for v in swept) if swept else integ.step_size  # the most rows
+    steps = max(1, round(integ.duration / dt))
+    whole = integ.is_adaptive or "dominant_frequency" in exploration.reductions
+    rows = steps if whole else 0
+    if exploration.reductions:
+        rows += len(exploration.reductions) + 8  # running statistics
+    else:
+        rows += -(-steps // exploration.subsample)
+    n_nodes = net.number_of_nodes
+    numbers = rows * len(per_mode(d.state_variables, d.number_of_modes)) * n_nodes
+    if experiment.coupling is not None and net.weights is not None and net.lengths is not None:
+        lengths = np.asarray(net.lengths, dtype=float)[np.asarray(net.weights, dtype=float) != 0]
+        swept = [a.values() for a in exploration.axes if a.target == "network.conduction_speed"]
+        speed = min(min(v) for v in swept) if swept else net.conduction_speed  # the most delay
+        if lengths.size and speed > 0:
+            horizon = float(np.rint(lengths.max() / speed / dt)) + 1
+            n_history = max(len(lower_coupling(experiment).history_states), 1)
+            numbers += horizon * n_history * n_nodes + lengths.size
+    return int(max(1, min(memory_budget, memory_limit()) // (numbers * 8)))
 
 
 def _progress(total: int, enabled: bool | None, name: str):
@@ -170,7 +241,7 @@ def _progress(total: int, enabled: bool | None, name: str):
         return None
     from tqdm.auto import tqdm
 
-    return tqdm(total=total, desc=f"exploration {name}", unit="chunk")
+    return tqdm(total=total, desc=f"exploration {name}", unit="member")
 
 
 def run_exploration(
@@ -184,76 +255,150 @@ def run_exploration(
     memory_budget: int = DEFAULT_MEMORY_BUDGET,
 ):
     """Run exploration ``name`` of ``experiment``; returns an ExplorationResult."""
+    from brainspec.explore.reduce import check_kept
     from brainspec.explore.store import ChunkStore
     from brainspec.results import ExplorationResult
-    from brainspec.simulate import noise_seed
+    from brainspec.simulate import noise_seed, plan_of
 
     exploration = _exploration(experiment, name)
     members = members_of(experiment, exploration)
+    if store is None:  # a store holds the members' data on disk
+        check_kept(experiment, exploration, members.size)
     size = _chunk_size(exploration, experiment, memory_budget)
-    chunks = [(s, min(s + size, members.size)) for s in range(0, members.size, size)]
-    sink = ChunkStore.open(store, experiment, name, members.size, size) if store else None
-    seed = sink.seed if sink is not None and sink.seed is not None else noise_seed(experiment)
-    if sink is not None:
-        sink.seed = seed
-    todo = [c for i, c in enumerate(chunks) if sink is None or not sink.done(i)]
-    bar = _progress(len(chunks), progress, name)
-    if bar is not None:
-        bar.update(len(chunks) - len(todo))
-    results: list[ChunkResult] = []
-
-    def finished(result: ChunkResult) -> None:
-        if sink is not None:
-            sink.write(result)
+    plan = plan_of(experiment, batch=1)
+    shape = kept_shape(exploration, plan)
+    backend = _one_backend(experiment, plan, members.size, backend)
+    sink = ChunkStore.open(store, experiment, name, members.size, size, shape) if store else None
+    with sink if sink is not None else contextlib.nullcontext():
+        if sink is None:
+            seed, pending = noise_seed(experiment), np.arange(members.size)
         else:
-            results.append(result)
+            if sink.seed is None:
+                sink.seed = noise_seed(experiment)
+            seed, pending = sink.seed, sink.pending()
+        chunks = _chunks(pending, size)
+        log.info("exploration %s: %d of %d members to run, in %d chunks of up to %d",
+                 name, pending.size, members.size, len(chunks), size)  # fmt: skip
+        bar = _progress(members.size, progress, name)
         if bar is not None:
-            bar.update(1)
-
-    if client is None:
-        for start, stop in todo:
-            finished(run_chunk(experiment, name, start, stop, backend, seed))
-    else:
-        _run_on_cluster(client, experiment, name, todo, backend, seed, finished)
-    if bar is not None:
-        bar.close()
-    if sink is not None:
-        data, failures = sink.read()
-    else:
-        results.sort(key=lambda r: r.start)
-        data = np.concatenate([r.data for r in results]) if results else None
-        failures = [f for r in results for f in r.failures]
-    log.info("exploration %s: %d members, %d failed", name, members.size, len(failures))
+            bar.update(members.size - pending.size)
+        kept = _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, bar)
+        if bar is not None:
+            bar.close()
+        data, failures = _gather(kept, sink, shape)
+    lost = sum(bool(f["lost"]) for f in failures)
+    log.info("exploration %s: %d members, %d failed, %d lost",
+             name, members.size, len(failures) - lost, lost)  # fmt: skip
+    if lost:
+        again = "run again with the same store" if sink else "run again (with a store"
+        log.warning("exploration %s: %d members were lost (see the failures); %s%s", name,
+                    lost, again, " to compute only them" if sink else ", to rerun only them)")  # fmt: skip
     return ExplorationResult.assemble(experiment, exploration, members, data, failures)
 
 
-def _run_on_cluster(client, experiment, name, todo, backend, seed, finished) -> None:
-    """Submit each chunk as a task; record a chunk whose task fails as failed members."""
+def _one_backend(experiment, plan, n_members: int, backend: str) -> str:
+    """``backend``, with ``"auto"`` chosen once by the whole sweep's work (``plan``: one
+    member's), so that every chunk runs on the same backend whatever its size."""
+    if (backend or "auto").lower() != "auto":
+        return backend
+    from brainspec.backends.registry import get_backend
+
+    integ = experiment.integration
+    if integ.is_adaptive:
+        return get_backend("auto", adaptive=integ.method.lower()).NAME
+    every = np.broadcast_to(plan.x0, (*plan.x0.shape[:-1], max(1, n_members)))  # no copy
+    return get_backend("auto", plan=dataclasses.replace(plan, x0=every)).NAME
+
+
+def _chunks(pending: np.ndarray, size: int) -> list[tuple[int, int]]:
+    """``(start, stop)`` of each run of consecutive ``pending`` members (ascending), cut where
+    a chunk of ``size`` members from member 0 on would end.
+
+    >>> _chunks(np.array([0, 1, 2, 3, 4, 6, 7]), 3)
+    [(0, 3), (3, 5), (6, 8)]
+    """
+    if not pending.size:
+        return []
+    cuts = np.flatnonzero((np.diff(pending) != 1) | (pending[1:] % size == 0)) + 1
+    return [(int(run[0]), int(run[-1]) + 1) for run in np.split(pending, cuts)]
+
+
+def _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, bar):
+    """Run ``chunks`` here or on ``client``'s cluster. A chunk that ran goes into the store
+    ``sink`` at once; returns the chunks kept in memory: every chunk without a store, the lost
+    ones with one (a lost chunk is never written)."""
+    kept: list[ChunkResult] = []
+
+    def finished(result: ChunkResult) -> None:
+        if result.lost is not None:
+            log.warning("exploration %s: members %d:%d lost: %s",
+                        name, result.start, result.stop, result.lost)  # fmt: skip
+        if sink is not None and result.lost is None:
+            sink.write(result)
+        else:
+            kept.append(result)
+        if bar is not None:
+            bar.update(result.stop - result.start)
+
+    if client is not None:
+        _run_on_cluster(client, experiment, name, chunks, backend, seed, finished, shape, sink)
+        return kept
+    for start, stop in chunks:
+        try:
+            result = run_chunk(experiment, name, start, stop, backend, seed)
+        except SpecError:
+            raise  # the same mistake in every chunk: stop the sweep
+        except Exception as err:
+            log.debug("exploration %s: the run of members %d:%d raised", name, start, stop,
+                      exc_info=True)  # fmt: skip
+            result = _lost(start, stop, shape, f"{type(err).__name__}: {err}", sink is not None)
+        finished(result)
+    return kept
+
+
+def _gather(kept: list[ChunkResult], sink, shape) -> tuple[np.ndarray, list[dict]]:
+    """Every member's data and the failures, from the chunks in memory or from the store."""
+    if sink is None:
+        kept.sort(key=lambda r: r.start)
+        data = np.concatenate([r.data for r in kept]) if kept else np.empty((0, *shape))
+        return data, [f for r in kept for f in r.failures]
+    data, failures, done = sink.read()
+    lost = [f for r in kept for f in r.failures]
+    known = {f["member"] for f in failures + lost}
+    failures += lost + [
+        {"member": int(m), "reason": "not in the store (its run did not finish)", "lost": True}
+        for m in np.flatnonzero(~done)
+        if m not in known
+    ]
+    return data, sorted(failures, key=lambda f: f["member"])
+
+
+def _run_on_cluster(client, experiment, name, todo, backend, seed, finished, shape, sink) -> None:
+    """Submit each chunk as a task (rerun :data:`TASK_RETRIES` times after it raised); a chunk
+    whose task fails past its retries (or whose worker died past Dask's allowed failures) is
+    lost; a :class:`SpecError` stops the sweep, cancelling the tasks still to run."""
     from distributed import as_completed
 
     text = experiment.render("yaml")
     futures = {
-        client.submit(_run_chunk_task, text, name, start, stop, backend, seed, pure=False): (
-            start,
-            stop,
-        )
+        client.submit(
+            _run_chunk_task, text, name, start, stop, backend, seed,
+            pure=False, retries=TASK_RETRIES,
+        ): (start, stop)
         for start, stop in todo
-    }
-    exploration = experiment.explorations[name]
-    for future in as_completed(futures):
-        start, stop = futures[future]
-        try:
-            finished(future.result())
-        except Exception as err:  # a lost worker fails its members only
-            from brainspec.simulate import plan_of
-
-            shape = kept_shape(exploration, plan_of(experiment, batch=1))
-            reason = f"task failed: {type(err).__name__}: {err}"
-            finished(
-                ChunkResult(
-                    start,
-                    stop,
-                    np.full((stop - start, *shape), np.nan),
-                    [{"member": i, "reason": reason} for i in range(start, stop)],
-                )
-            )
+    }  # fmt: skip
+    try:
+        for future in as_completed(futures):
+            start, stop = futures[future]
+            try:
+                result = future.result()
+            except SpecError:
+                raise
+            except Exception as err:  # the task's own error, or KilledWorker
+                why = f"{type(err).__name__}: {err}"
+                result = _lost(start, stop, shape, why, sink is not None)
+            finished(result)
+            future.release()
+    except BaseException:
+        client.cancel(list(futures))
+        raise

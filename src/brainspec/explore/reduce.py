@@ -23,7 +23,21 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["TIME_UNITS_PER_SECOND", "ChunkSink", "dominant_frequency", "kept_shape"]
+from brainspec.budget import array_bytes, check_memory, dimensions
+
+__all__ = [
+    "TIME_UNITS_PER_SECOND",
+    "ChunkSink",
+    "check_kept",
+    "dominant_frequency",
+    "kept_shape",
+]
+
+#: what to change when the traces an exploration keeps do not fit the memory budget
+KEEP_FIX = (
+    "keep=['mean', 'std'] (or other reductions) streams statistics instead of traces, a larger "
+    "subsample keeps fewer rows"
+)
 
 #: how many time units make a second, for frequencies in Hz
 TIME_UNITS_PER_SECOND = {"ms": 1000.0, "s": 1.0}
@@ -70,8 +84,17 @@ class ChunkSink:
         tail = (n_states, n_nodes, members)
         self.trace = None
         if not self.reductions:
-            self.trace = np.empty((len(range(self.subsample - 1, rows, self.subsample)), *tail))
+            shape = (len(range(self.subsample - 1, rows, self.subsample)), *tail)
+            self._check(shape, 8, "the traces a chunk keeps", f"{KEEP_FIX}, a smaller chunk_size")
+            self.trace = np.empty(shape)
         elif "dominant_frequency" in self.reductions:
+            self._check(
+                (rows, *tail),
+                24,  # the trace, then its mean-removed copy and its spectrum (rfft)
+                "the traces dominant_frequency needs in a chunk",
+                "fewer steps (a shorter duration or a larger step_size), a smaller chunk_size, "
+                "reductions without dominant_frequency (they stream)",
+            )
             self.trace = np.empty((rows, *tail))
         self.n = 0
         self.mean, self.m2 = np.zeros(tail), np.zeros(tail)
@@ -79,8 +102,16 @@ class ChunkSink:
         self.final = np.full(tail, np.nan)
         self.first_bad: dict[int, tuple[int, int, int]] = {}
 
+    @staticmethod
+    def _check(shape, per_number: int, what: str, fix: str) -> None:
+        rows, n_states, n_nodes, members = shape
+        sizes = dimensions(
+            (rows, "row"), (n_states, "state variable"), (n_nodes, "node"), (members, "member")
+        )
+        check_memory(array_bytes(shape, per_number), f"{what} ({sizes})", fix)
+
     def __call__(self, first: int, rows: np.ndarray) -> None:
-        self._check(first, rows)
+        self._check_finite(first, rows)
         if not self.reductions:
             index = np.arange(first, first + len(rows))
             take = (index % self.subsample) == self.subsample - 1
@@ -123,7 +154,7 @@ class ChunkSink:
                     int(bad_nodes[0]) if bad_nodes.size else int(node),
                 )
 
-    def _check(self, first: int, rows: np.ndarray) -> None:
+    def _check_finite(self, first: int, rows: np.ndarray) -> None:
         if np.isfinite(rows.sum()):  # one pass; a non-finite value makes the sum non-finite
             return
         bad = ~np.isfinite(rows)
@@ -161,3 +192,52 @@ def kept_shape(exploration, plan) -> tuple[int, ...]:
         return (len(exploration.reductions), n_states, n_nodes)
     rows = len(range(exploration.subsample - 1, plan.n_records, exploration.subsample))
     return (rows, n_states, n_nodes)
+
+
+def check_kept(experiment, exploration, n_members: int, copies: int = 2) -> None:
+    """Refuse an exploration whose kept data (all members) would not fit the memory budget,
+    before any member runs: ``members x rows | reductions x states x nodes`` float64 numbers,
+    ``copies`` times (the chunks' results and the array they are gathered into; a result with
+    one node adds the labelled copy that drops the node axis).
+
+    Examples
+    --------
+    >>> import os
+    >>> from brainspec import Dynamics, SimulationExperiment
+    >>> from brainspec.schema import Exploration, ExplorationAxis, Range
+    >>> d = Dynamics(state_variables={"x": {"equation": "-a*x"}}, parameters={"a": {"value": 1}})
+    >>> exp = SimulationExperiment(dynamics=d)
+    >>> exp.explorations["e"] = Exploration(
+    ...     name="e", space=ExplorationAxis(parameter="a", domain=Range(lo=0, hi=1, n=1000)))
+    >>> os.environ["BRAINSPEC_MEMORY_LIMIT"] = "100 MB"
+    >>> check_kept(exp, exp.explorations["e"], 1000)
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: the traces exploration 'e' keeps (1000 members x 81920 rows x 1 state variable x 1 node, gathered from its chunks) would need 2.0 GB, more than the memory budget of 100.0 MB
+      hint: keep=['mean', 'std'] (or other reductions) streams statistics instead of traces, a larger subsample keeps fewer rows, run(store='sweep.zarr') writes each chunk to disk, or raise $BRAINSPEC_MEMORY_LIMIT (now 100 MB)
+    >>> del os.environ["BRAINSPEC_MEMORY_LIMIT"]
+    """
+    from brainspec.symbolic.modes import per_mode
+
+    d, integ = experiment.dynamics, experiment.integration
+    n_states = len(per_mode(d.state_variables, d.number_of_modes))
+    n_nodes = experiment.network.number_of_nodes
+    n_records = round(integ.duration / integ.step_size) - round(
+        integ.transient_time / integ.step_size
+    )
+    if exploration.reductions:
+        inner, noun = len(exploration.reductions), "reduction"
+    else:
+        inner, noun = len(range(exploration.subsample - 1, n_records, exploration.subsample)), "row"
+    copies += n_nodes == 1
+    nbytes = array_bytes((n_members, inner, n_states, n_nodes), 8 * copies)
+    sizes = dimensions(
+        (n_members, "member"), (inner, noun), (n_states, "state variable"), (n_nodes, "node")
+    )
+    what = "reductions" if exploration.reductions else "traces"
+    fix = "fewer members" if exploration.reductions else KEEP_FIX
+    check_memory(
+        nbytes,
+        f"the {what} exploration '{exploration.name}' keeps ({sizes}, gathered from its chunks)",
+        f"{fix}, run(store='sweep.zarr') writes each chunk to disk",
+    )

@@ -20,10 +20,12 @@ Examples
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from brainspec.budget import check_memory
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.symbolic.modes import element, per_mode
 
@@ -31,6 +33,9 @@ __all__ = ["RESERVED_DIMS", "Members", "members_of"]
 
 #: dimension names a sweep axis may not take
 RESERVED_DIMS = frozenset({"time", "variable", "node", "mode", "member", "reduction"})
+
+#: bytes per value of an axis: the list of its values, their array and their coordinate tuple
+AXIS_VALUE_BYTES = 80
 
 
 @dataclass(frozen=True)
@@ -92,12 +97,36 @@ class Members:
         return out
 
 
+def _check_size(exploration) -> None:
+    """Refuse a sweep whose values would not fit the memory budget, before any is made: each
+    axis's values (:data:`AXIS_VALUE_BYTES` each) and, for a product, one float64 per axis per
+    member (the grids of :func:`members_of`)."""
+    sizes = [axis.size for axis in exploration.axes]
+    if exploration.mode == "zip":
+        n_members = max(sizes)
+        shape = f"{n_members} members, zipped"
+    else:
+        n_members = math.prod(sizes)
+        axes = " x ".join(f"{n} {a.target}" for n, a in zip(sizes, exploration.axes, strict=True))
+        shape = f"{axes} = {n_members} members" if len(sizes) > 1 else f"{n_members} members"
+    nbytes = sum(sizes) * AXIS_VALUE_BYTES
+    if exploration.mode == "product":
+        nbytes += n_members * len(sizes) * 8
+    check_memory(
+        nbytes,
+        f"the values of exploration '{exploration.name}' ({shape})",
+        fix="fewer values per axis (a smaller n or a larger step of a domain), axes zipped "
+        "(mode: zip) rather than multiplied, several smaller explorations",
+    )
+
+
 def members_of(experiment, exploration) -> Members:
     """Resolve an exploration's axes against the experiment and enumerate its members."""
     from brainspec.simulate import sweepable_parameters
 
     d = experiment.dynamics
     params, states = sweepable_parameters(experiment), list(d.state_variables)
+    _check_size(exploration)
     kinds: dict[str, str] = {}
     axis_values = []
     for axis in exploration.axes:

@@ -53,7 +53,7 @@ import numpy as np
 
 from brainspec.backends.codegen import KernelPrinter, KernelSpec, argument_names
 from brainspec.errors import SimulationError, SpecError
-from brainspec.integrators.plan import RunPlan
+from brainspec.integrators.plan import RunPlan, check_trace
 
 __all__ = [
     "BACKEND_METHODS",
@@ -105,6 +105,15 @@ def adaptive_plan(experiment, **options) -> RunPlan:
             f"'{experiment.dynamics.name}' is a discrete map; method {method} integrates ODEs",
             hint="leave integration.method at a fixed-step method; maps are iterated once per step",
         )
+    # every path returns the whole sampled trace (also for a sweep's reductions): the solver's
+    # output and the float64 trace it becomes
+    check_trace(
+        plan,
+        per_number=16,
+        what=f"the trace of the adaptive solve ({method})",
+        fix="sample fewer rows: a larger step_size (for an adaptive method it only sets where "
+        "the solution is sampled) or a shorter duration",
+    )
     return dataclasses.replace(plan, kernel=dataclasses.replace(plan.kernel, method=method))
 
 
@@ -252,8 +261,8 @@ def jacobian_source(program) -> str | None:
     >>> from brainspec.lower import lower
     >>> d = Dynamics(state_variables={"x": {"equation": "-abs(x)*x + heaviside(x, 0.5)"}})
     >>> print(jacobian_source(lower(d)))
-    def jac(x, t):
-        return ((-x*sign(x) - abs_(x),),)
+    def jac(u_x, t):
+        return ((-u_x*sign(u_x) - abs_(u_x),),)
     >>> jacobian_source(lower(Dynamics(state_variables={"x": {"equation": "floor(x)"}}))) is None
     True
     """
@@ -297,7 +306,7 @@ def _banded_jacobian(plan: RunPlan) -> Callable | None:
             _JACOBIANS[program.key] = None
         else:
             scope = namespace()
-            code = compile(source, f"<brainspec jacobian {program.name}>", "exec")
+            code = compile(source, f"<brainspec jacobian {program.key}>", "exec")
             exec(code, scope)  # our own generated code
             _JACOBIANS[program.key] = scope["jac"]
     jac = _JACOBIANS[program.key]

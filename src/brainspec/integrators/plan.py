@@ -29,19 +29,28 @@ from typing import Any
 import numpy as np
 
 from brainspec.backends.codegen import KernelSpec
+from brainspec.budget import array_bytes, check_memory, dimensions
 
 __all__ = [
     "CHUNK_ELEMENTS",
+    "TRACE_FIX",
     "MemberStreams",
     "NetworkArrays",
     "Recorder",
     "RunPlan",
+    "check_trace",
     "noise_increments",
     "time_chunks",
 ]
 
 #: about how many numbers one chunk of noise or trace holds (bounds memory per chunk)
 CHUNK_ELEMENTS = 2**22
+
+#: what to change when a run's trace does not fit the memory budget
+TRACE_FIX = (
+    "fewer recorded steps: a shorter duration, a larger step_size or a longer transient_time "
+    "(integrated but not recorded)"
+)
 
 
 @dataclass
@@ -151,6 +160,44 @@ class MemberStreams:
         return out
 
 
+def check_trace(
+    plan: RunPlan,
+    *,
+    per_number: int = 8,
+    per_row: int = 0,
+    what: str = "the trace of the run",
+    fix: str = TRACE_FIX,
+) -> None:
+    """Refuse (:class:`~brainspec.errors.SpecError`) a trace of ``plan.trace_shape()`` that would
+    not fit the memory budget (:mod:`brainspec.budget`), before it is allocated.
+
+    ``per_number`` bytes are counted per recorded number (8: the float64 trace; more where the
+    caller also makes copies of it) and ``per_row`` per row (8 for an array of times). A batch of
+    several members also suggests fewer members per chunk.
+
+    Examples
+    --------
+    >>> import os
+    >>> from types import SimpleNamespace
+    >>> plan = SimpleNamespace(trace_shape=lambda: (10**9, 2, 76, 1))
+    >>> os.environ["BRAINSPEC_MEMORY_LIMIT"] = "8 GB"
+    >>> check_trace(plan)
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: the trace of the run (1000000000 rows x 2 state variables x 76 nodes) would need 1.2 TB, more than the memory budget of 8.0 GB
+      hint: fewer recorded steps: a shorter duration, a larger step_size or a longer transient_time (integrated but not recorded), or raise $BRAINSPEC_MEMORY_LIMIT (now 8 GB)
+    >>> del os.environ["BRAINSPEC_MEMORY_LIMIT"]
+    """
+    shape = plan.trace_shape()
+    nbytes = array_bytes(shape, per_number) + int(shape[0]) * per_row
+    rows, n_states, n_nodes, batch = shape
+    sizes = [(rows, "row"), (n_states, "state variable"), (n_nodes, "node")]
+    if batch > 1:
+        sizes.append((batch, "member"))
+        fix = f"{fix}, fewer members per chunk (the exploration's chunk_size)"
+    check_memory(nbytes, f"{what} ({dimensions(*sizes)})", fix)
+
+
 def time_chunks(plan: RunPlan) -> Iterator[tuple[int, int]]:
     """``(first_step, n_steps)`` of each chunk of the run; moves ``plan.progress`` (a tqdm bar)
     as each chunk is done."""
@@ -183,6 +230,8 @@ class Recorder:
     def __init__(self, plan: RunPlan):
         self.plan = plan
         self.shape = plan.trace_shape()
+        if plan.sink is None:
+            check_trace(plan)
         self.trace = np.empty(self.shape) if plan.sink is None else None
 
     def rows(self, start: int, count: int) -> tuple[int, np.ndarray]:

@@ -59,6 +59,13 @@ class ExplorationAxis(SpecModel):
         """The name of what this axis varies."""
         return next(x for x in (self.parameter, self.state_variable, self.integration) if x)
 
+    @property
+    def size(self) -> int | float:
+        """How many values this axis takes, counted without making them (see ``Range.size``)."""
+        if self.explored_values is not None:
+            return len(self.explored_values)
+        return self.domain.size
+
     def values(self) -> list[float]:
         """The values this axis takes."""
         if self.explored_values is not None:

@@ -15,6 +15,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from brainspec.budget import check_memory
 from brainspec.errors import SpecError
 from brainspec.schema.base import SpecModel
 
@@ -32,6 +33,8 @@ __all__ = [
 ]
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+#: bytes one sample point of a :class:`Range` takes in the list :meth:`Range.values` returns
+VALUE_BYTES = 32  # a float object (24) and the list's pointer to it (8)
 ModelType = Literal[
     "neural_mass", "mean_field", "phase_oscillator", "phenomenological", "spiking", "generic"
 ]
@@ -74,13 +77,36 @@ class Range(SpecModel):
             raise SpecError("step cannot be combined with log_scale; give n instead")
         return self
 
-    def values(self) -> list[float]:
-        """The sample points: ``n`` points (linear or logarithmic) or every ``step`` from lo to hi."""
+    @property
+    def size(self) -> int | float:
+        """How many sample points :meth:`values` gives, counted without making them (``inf``
+        when ``step`` is too small for the interval to be counted).
+
+        >>> Range(lo=0, hi=1, step=0.25).size, Range(lo=0, hi=1, n=3).size
+        (5, 3)
+        """
         if self.step is not None:
-            count = math.floor((self.hi - self.lo) / self.step * (1 + 1e-12)) + 1
-            return [self.lo + i * self.step for i in range(count)]
+            count = (self.hi - self.lo) / self.step * (1 + 1e-12)
+            return math.floor(count) + 1 if math.isfinite(count) else math.inf
         if self.n is None:
             raise SpecError("this Range has neither n nor step, so it has no sample points")
+        return self.n
+
+    def values(self) -> list[float]:
+        """The sample points: ``n`` points (linear or logarithmic) or every ``step`` from lo to hi.
+
+        Their number is checked against the memory budget (:mod:`brainspec.budget`) first.
+        """
+        count = self.size
+        sampling = f"step={self.step:g}" if self.step is not None else f"n={self.n}"
+        check_memory(
+            count * VALUE_BYTES,
+            f"the {count if math.isfinite(count) else 'countless'} sample points of "
+            f"Range(lo={self.lo:g}, hi={self.hi:g}, {sampling})",
+            fix="a larger step" if self.step is not None else "a smaller n",
+        )
+        if self.step is not None:
+            return [self.lo + i * self.step for i in range(count)]
         if self.n == 1:
             return [self.lo]
         if self.log_scale:

@@ -18,6 +18,8 @@ Examples
 from __future__ import annotations
 
 import json
+import keyword
+import unicodedata
 from dataclasses import dataclass
 from functools import lru_cache
 from graphlib import CycleError, TopologicalSorter
@@ -32,10 +34,22 @@ from brainspec.symbolic.parse import called_functions, free_names, parse_express
 if TYPE_CHECKING:
     from brainspec.schema.dynamics import Dynamics
 
-__all__ = ["TIME", "ParsedDynamics", "check_units", "parse_dynamics", "parse_scalar"]
+__all__ = [
+    "SOFT_KEYWORDS",
+    "TIME",
+    "ParsedDynamics",
+    "check_units",
+    "name_problem",
+    "parse_dynamics",
+    "parse_scalar",
+]
 
 #: the name of time in equations of non-autonomous models
 TIME = "t"
+
+#: Python's soft keywords, of every version brainspec runs on (3.12 added ``type``), so that a
+#: specification valid on one Python is valid on all
+SOFT_KEYWORDS = frozenset({"_", "case", "match", "type", *keyword.softkwlist})
 
 
 @dataclass(frozen=True)
@@ -187,7 +201,7 @@ class _Parser:
         return parsed
 
     def _check_names(self) -> None:
-        seen: dict[str, str] = {}
+        seen: dict[str, tuple[str, str]] = {}
         kinds = (
             ("parameter", self.d.parameters),
             ("derived parameter", self.d.derived_parameters),
@@ -198,29 +212,28 @@ class _Parser:
         )
         for kind, entries in kinds:
             for name in entries:
-                if not name.isidentifier():
-                    raise self.error(
-                        f"{kind} '{name}'",
-                        "is not a valid name",
-                        "use letters, digits and _ and start with a letter",
-                    )
-                if name.startswith("_"):
-                    raise self.error(
-                        f"{kind} '{name}'", "names starting with _ are reserved", "rename it"
-                    )
-                if name == TIME:
-                    raise self.error(f"{kind} '{name}'", "'t' is reserved for time", "rename it")
+                problem = name_problem(name)
+                if problem:
+                    raise self.error(f"{kind} '{name}'", *problem)
                 if name in MODE_FUNCTIONS:
                     raise self.error(
                         f"{kind} '{name}'", "the name is reserved for a mode function", "rename it"
                     )
-                if name in seen:
+                folded = unicodedata.normalize("NFKC", name)
+                if folded in seen:
+                    other_kind, other = seen[folded]
+                    same = "" if other == name else f" ('{other}': Python reads both as '{folded}')"
                     raise self.error(
                         f"{kind} '{name}'",
-                        f"the name is also used by a {seen[name]}",
+                        f"the name is also used by a {other_kind}{same}",
                         "every name must be unique across parameters, variables and functions",
                     )
-                seen[name] = kind
+                seen[folded] = (kind, name)
+        for name, fn in self.d.functions.items():
+            for arg in fn.arguments:
+                problem = name_problem(arg)
+                if problem:
+                    raise self.error(f"function '{name}', argument '{arg}'", *problem)
 
     def _order(self, kind: str, deps: dict[str, set[str]]) -> list[str]:
         try:
@@ -236,6 +249,36 @@ class _Parser:
     def _ordered(self, kind: str, exprs: dict[str, sympy.Expr]) -> dict[str, sympy.Expr]:
         deps = {name: free_names(e) & set(exprs) for name, e in exprs.items()}
         return {name: exprs[name] for name in self._order(kind, deps)}
+
+
+def name_problem(name: str) -> tuple[str, str] | None:
+    """What is wrong with ``name`` as the name of a model quantity (``(message, hint)``), or
+    ``None``. A name is an identifier (Python's rules, Unicode letters included), not a Python
+    keyword or soft keyword (``lambda``, ``match``...), and not ``t`` (time). Builtins such as
+    ``max`` or ``range`` are fine, as is any shape the generated code uses for its own names:
+    generated code mangles every user name (see :func:`brainspec.backends.codegen.code_name`).
+
+    Examples
+    --------
+    >>> name_problem("s1_x") is None, name_problem("range") is None, name_problem("_x") is None
+    (True, True, True)
+    >>> name_problem("lambda")
+    ('is a Python keyword, which equations cannot use as a name', "rename it, e.g. 'lambda_'")
+    """
+    if not isinstance(name, str) or not name.isidentifier():
+        return (
+            "is not a valid name",
+            "use letters, digits and _, and do not start with a digit",
+        )
+    if keyword.iskeyword(name) or name in SOFT_KEYWORDS:
+        kind = "soft keyword" if name in SOFT_KEYWORDS else "keyword"
+        return (
+            f"is a Python {kind}, which equations cannot use as a name",
+            f"rename it, e.g. '{name}_'",
+        )
+    if unicodedata.normalize("NFKC", name) == TIME:
+        return ("'t' is reserved for time", "rename it")
+    return None
 
 
 def check_units(dynamics: Dynamics) -> list[str]:

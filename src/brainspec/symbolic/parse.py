@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import ast
 import math
+import unicodedata
 from collections.abc import Callable, Collection, Mapping
 
 import mpmath
@@ -46,7 +47,7 @@ from brainspec.symbolic.source import EquationSource
 
 __all__ = ["FUNCTIONS", "called_functions", "free_names", "parse_expression"]
 
-MAX_DEPTH = 100  # nesting of the syntax tree (long + and * chains count as one level)
+MAX_DEPTH = 64  # nesting of the syntax tree (long + and * chains count as one level)
 MAX_INT_DIGITS = 100  # digits of one integer literal
 MAX_DIGITS = 1000  # digits of any constant, written or computed
 _MAX_EXP_ARG = math.log10(MAX_DIGITS * math.log(10))  # log10 |c| above which exp(c) is too big
@@ -268,8 +269,9 @@ class _Walker:
 
     def __init__(self, source: EquationSource, known, functions):
         self.source = source
-        self.known = None if known is None else frozenset(known)
-        self.functions = dict(functions or {})
+        # Python folds identifiers to NFKC ("𝑥" is read as "x"): names are looked up folded
+        self.known = None if known is None else {_folded(k): k for k in known}
+        self.functions = {_folded(k): (k, n) for k, n in (functions or {}).items()}
 
     def fail(self, node: ast.AST, message: str, hint: str | None = None):
         raise SpecError(self.source.message(message, *self.source.span(node)), hint=hint)
@@ -345,8 +347,10 @@ class _Walker:
 
     def name(self, node: ast.Name) -> sympy.Expr:
         name = node.id
-        if self.known is None or name in self.known:
-            return sympy.pi if name == "pi" and self.known is None else sympy.Symbol(name)
+        if self.known is None:
+            return sympy.pi if name == "pi" else sympy.Symbol(name)
+        if name in self.known:
+            return sympy.Symbol(self.known[name])
         if name == "pi":
             return sympy.pi
         is_function = name in self.functions or name in FUNCTIONS
@@ -427,14 +431,14 @@ class _Walker:
             if isinstance(arg, ast.Starred):
                 self.fail(arg, "starred arguments ('*') are not allowed")
         if name in self.functions:
-            if count != self.functions[name]:
-                expected = _args(self.functions[name])
-                self.fail(node, f"function '{name}' takes {expected}, got {count}")
-            return sympy.Function(name)(*[self.value(a) for a in args])
+            declared, arity = self.functions[name]
+            if count != arity:
+                self.fail(node, f"function '{declared}' takes {_args(arity)}, got {count}")
+            return sympy.Function(declared)(*[self.value(a) for a in args])
         if name not in FUNCTIONS:
             if (self.known is not None and name in self.known) or name == "pi":
                 self.fail(node.func, f"'{name}' is not a function")
-            names = sorted({*FUNCTIONS, *self.functions})
+            names = sorted({*FUNCTIONS, *(k for k, _ in self.functions.values())})
             close = did_you_mean(name, names)
             self.fail(
                 node.func, f"unknown function '{name}'{close}", hint=f"known: {', '.join(names)}"
@@ -484,6 +488,11 @@ class _Walker:
         if isinstance(node, (ast.Name, ast.BinOp, ast.UnaryOp, ast.Call, ast.Constant, ast.IfExp)):
             self.fail(node, "a condition is expected here", hint="compare a value, e.g. x > 0")
         self.forbidden(node)
+
+
+def _folded(name: str) -> str:
+    """``name`` as Python reads it in source: folded to Unicode NFKC."""
+    return unicodedata.normalize("NFKC", name)
 
 
 def _args(count: int) -> str:

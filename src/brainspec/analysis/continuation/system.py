@@ -57,7 +57,9 @@ class Compiled:
         self.constants = np.array([float(e) if e.is_number else 0.0 for e in exprs])
         self.live = [i for i, e in enumerate(exprs) if not e.is_number]
         live = [exprs[i] for i in self.live]
-        self.fn = sympy.lambdify(args, live, modules="numpy", cse=True) if live else None
+        self.fn = (
+            sympy.lambdify(args, live, modules="numpy", cse=True, dummify=True) if live else None
+        )  # dummies: a user name such as `exp` never shadows a function of the printed code
 
     def __call__(self, shape, *args) -> np.ndarray:
         out = np.empty((self.size, *shape))
