@@ -75,7 +75,7 @@ class Program:
         ``g(X)`` per state for multiplicative noise, else ``None`` (additive or no noise).
     """
 
-    name: str
+    name: str = field(compare=False)  # for messages only: a renamed model reuses its kernels
     states: tuple[str, ...]
     parameters: tuple[str, ...]
     model_parameters: tuple[str, ...]

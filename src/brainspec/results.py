@@ -28,16 +28,22 @@ import pandas as pd
 import xarray as xr
 
 from brainspec._version import __version__
+from brainspec.budget import check_memory
 from brainspec.errors import SpecError
 from brainspec.symbolic.modes import element
 
 __all__ = [
+    "EXPERIMENT_HASH",
     "ExperimentResult",
     "ExplorationResult",
     "IntegrationResult",
     "load_result",
     "spec_hash",
 ]
+
+
+#: the attribute of a saved result that holds the :func:`spec_hash` of its ``experiment_yaml``
+EXPERIMENT_HASH = "experiment_hash"
 
 
 def spec_hash(experiment) -> str:
@@ -191,7 +197,9 @@ class ExperimentResult:
     continuations: dict[str, Any] = field(default_factory=dict)
 
     def save(self, path: str | Path) -> Path:
-        """Write the integration to NetCDF with the experiment's YAML inside (``attrs``).
+        """Write the integration to NetCDF (or Zarr, for a ``.zarr`` path) with the experiment's
+        YAML inside (``attrs``), and the :func:`spec_hash` of that YAML's experiment, which
+        :func:`load_result` checks to notice a specification edited after the run.
 
         Examples
         --------
@@ -204,30 +212,117 @@ class ExperimentResult:
         >>> float(load_result(path).integration.data[-1, 0]) == float(exp.run("numpy").integration.data[-1, 0])
         True
         """
+        from brainspec.io.yaml import load_spec
+        from brainspec.schema import SimulationExperiment
+
         path = Path(path)
         ds = self.integration.data.to_dataset(name="integration")
-        ds.attrs["experiment_yaml"] = self.experiment.render("yaml")
+        text = self.experiment.render("yaml")
+        ds.attrs["experiment_yaml"] = text
+        ds.attrs[EXPERIMENT_HASH] = spec_hash(load_spec(SimulationExperiment, text))
         ds.attrs["brainspec_version"] = __version__
-        if path.suffix == ".zarr":
-            ds.to_zarr(path, mode="w", zarr_format=2)  # v2 has a stable encoding of strings
+        if path.suffix == ".zarr":  # v2 has a stable encoding of strings; every chunk is
+            # written, so that a missing one means a damaged store (see _check_chunks)
+            ds.to_zarr(path, mode="w", zarr_format=2, write_empty_chunks=True)
         else:
             ds.to_netcdf(path)
         return path
 
 
+def _check_chunks(path: Path) -> None:
+    """Refuse a Zarr store that lacks chunk files: Zarr would read them as NaN."""
+    import zarr
+
+    for name, array in zarr.open_group(path, mode="r").arrays():
+        missing = array.nchunks - array.nchunks_initialized
+        if missing:
+            raise SpecError(
+                f"{path}: the Zarr store lacks {missing} of the {array.nchunks} chunks of "
+                f"'{name}' (they would read as NaN)",
+                hint="the store is damaged or was copied in part: copy it again, or run the "
+                "experiment again",
+            )
+
+
+def _read_dataset(path: Path) -> xr.Dataset:
+    """The dataset of a result file, in memory (within the memory budget)."""
+    if not path.exists():
+        raise SpecError(f"no result file at {path}")
+    is_zarr = path.suffix == ".zarr"
+    try:
+        with (xr.open_zarr if is_zarr else xr.open_dataset)(path) as ds:
+            check_memory(ds.nbytes, f"loading the result {path}")
+            if is_zarr:
+                _check_chunks(path)
+            return ds.load()
+    except SpecError:
+        raise
+    except Exception as err:  # netCDF4, zarr and numcodecs raise many types for damaged files
+        reason = (str(err).splitlines() or [""])[0].split(". ")[0][:200]
+        raise SpecError(
+            f"cannot read the result file {path}: {type(err).__name__}: {reason}",
+            hint="it is damaged, or not a result written by ExperimentResult.save "
+            "(NetCDF, or a Zarr folder for .zarr): copy it again, or run the experiment again",
+        ) from None
+
+
+def _embedded_yaml(ds: xr.Dataset, path: Path) -> str:
+    """The ``experiment_yaml`` of a result's dataset."""
+    text = ds.attrs.get("experiment_yaml")
+    if text is None:
+        raise SpecError(f"{path} is not a brainspec result (no experiment_yaml inside)")
+    if not isinstance(text, str):
+        raise SpecError(
+            f"{path}: its experiment_yaml is not text (it holds {type(text).__name__})",
+            hint="it was edited or written by another program: save the result again",
+        )
+    if "integration" not in ds:
+        raise SpecError(f"{path} is not a brainspec result (no 'integration' variable inside)")
+    return text
+
+
+def _check_hash(ds: xr.Dataset, experiment, path: Path) -> None:
+    """The embedded experiment must hash as it did when the result was saved.
+
+    Files saved before the hash was recorded are not checked.
+    """
+    recorded = ds.attrs.get(EXPERIMENT_HASH)
+    actual = spec_hash(experiment)
+    if recorded is None or str(recorded) == actual:
+        return
+    written = ds.attrs.get("brainspec_version", "an unknown version")
+    versions = (
+        f"; the file was written by brainspec {written}, this is {__version__}"
+        if written != __version__
+        else ""
+    )
+    raise SpecError(
+        f"{path}: the specification in experiment_yaml no longer matches the numbers: it "
+        f"hashes to {actual}, but {recorded} was recorded when the result was saved, so it was "
+        f"edited since (the hash detects edits; it is not a signature){versions}",
+        hint="run the edited experiment to get numbers that match it, or restore the "
+        "experiment_yaml the file was saved with",
+    )
+
+
 def load_result(path: str | Path) -> ExperimentResult:
-    """Read a result written by :meth:`ExperimentResult.save`; ``.experiment`` can be re-run."""
+    """Read a result written by :meth:`ExperimentResult.save`; ``.experiment`` can be re-run.
+
+    Raises
+    ------
+    SpecError
+        When the file is missing, damaged or not a brainspec result, when the specification
+        inside is invalid, or when it was edited after the save (its :func:`spec_hash` is no
+        longer the one recorded then; a check against edits, not a signature).
+    """
+    from brainspec.io.yaml import load_spec
     from brainspec.schema import SimulationExperiment
 
     path = Path(path)
-    if not path.exists():
-        raise SpecError(f"no result file at {path}")
-    opener = xr.open_zarr if path.suffix == ".zarr" else xr.open_dataset
-    with opener(path) as ds:
-        ds = ds.load()
-    if "experiment_yaml" not in ds.attrs or "integration" not in ds:
-        raise SpecError(f"{path} is not a brainspec result (no experiment_yaml inside)")
-    experiment = SimulationExperiment.from_yaml(ds.attrs["experiment_yaml"])
+    ds = _read_dataset(path)
+    text = _embedded_yaml(ds, path)
+    experiment = load_spec(SimulationExperiment, text, name=f"{path} (experiment_yaml)")
+    _check_hash(ds, experiment, path)
     data = ds["integration"]
     data.attrs = dict(ds["integration"].attrs)
     return ExperimentResult(experiment=experiment, integration=IntegrationResult(data))

@@ -18,6 +18,7 @@ import sys
 
 import numpy as np
 import pytest
+from distributed import WorkerPlugin
 
 from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.explore import execute
@@ -298,3 +299,61 @@ def test_one_writer_at_a_time_and_stale_locks_are_taken_over(tmp_path):
         with pytest.raises(SpecError, match=f"being written by process {os.getpid()}"):
             sweep(noisy(), store=path)
     assert not lock.exists()
+
+
+# -- a worker process killed in the middle of a task ---------------------------------------------
+class CrashWorkerOn(WorkerPlugin):
+    """A Dask worker plugin: the numpy backend's ``simulate`` kills its worker process
+    (``os._exit``) on a batch holding ``member``, while the file ``flag`` exists."""
+
+    name = "crash-worker-on"
+
+    def __init__(self, flag: str, member: int):
+        self.flag, self.member = flag, member
+
+    def setup(self, worker) -> None:
+        from brainspec.backends import numpy as numpy_backend
+
+        real, flag, member = numpy_backend.simulate, self.flag, self.member
+
+        def simulate(plan):
+            members = [] if plan.member_seeds is None else plan.member_seeds.tolist()
+            if member in members and os.path.exists(flag):
+                os._exit(1)  # the process dies mid-task, as a worker killed for its memory
+            return real(plan)
+
+        numpy_backend.simulate = simulate
+
+
+def test_a_killed_worker_past_its_retries_loses_its_chunk_and_resume_completes_it(tmp_path, caplog):
+    import cloudpickle
+    import dask
+    from distributed import Client, LocalCluster
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the plugin, in the workers
+    reference = sweep(noisy(chunk_size=2)).data.values
+    flag, store = tmp_path / "crash", tmp_path / "sweep.zarr"
+    flag.touch()
+    with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 1}),
+        LocalCluster(
+            n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        client.register_plugin(CrashWorkerOn(str(flag), member=3))
+        first = sweep(noisy(chunk_size=2), client=client, store=store)
+        # the chunk of member 3 is lost; so may be a chunk queued on the same worker when it
+        # died (Dask counts the death against every task the worker held)
+        lost = lost_members(first)
+        assert {2, 3} <= set(lost) and len(lost) % 2 == 0
+        assert "KilledWorker" in first.failures[0]["reason"]
+        np.testing.assert_array_equal(
+            np.delete(first.data.values, lost, 0), np.delete(reference, lost, 0)
+        )
+        flag.unlink()  # the cause is gone: resume on the same cluster
+        with caplog.at_level(logging.INFO, logger="brainspec.explore.execute"):
+            resumed = sweep(noisy(chunk_size=2), client=client, store=store)
+    assert f"{len(lost)} of 6 members to run" in caplog.text  # the lost ones, and only them
+    assert resumed.failures == []
+    np.testing.assert_array_equal(resumed.data.values, reference)

@@ -3,6 +3,9 @@
 Only plain data is read: mappings, sequences and scalars with YAML's standard tags. Tags that
 construct Python objects, aliases (``*name``, which also rules out "billion laughs" documents) and
 duplicate keys are refused with a :class:`brainspec.SpecError`. Floats may be written ``1e-3``.
+Files are read as UTF-8 (a byte-order mark is allowed); other encodings, folders, unreadable
+files and values that cannot be read (integers of thousands of digits, impossible dates) are
+refused with a :class:`~brainspec.SpecError` naming the file, the line and the field.
 
 Examples
 --------
@@ -13,10 +16,16 @@ Examples
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: <text>:1: tag 'tag:yaml.org,2002:python/object/apply:os.system' is not allowed; a specification holds plain data only
+>>> load_yaml("when: 2024-02-30")
+Traceback (most recent call last):
+...
+brainspec.errors.SpecError: <text>:1: when: cannot read '2024-02-30' as a date (day is out of range for month)
+  hint: quote it to keep it as text: '2024-02-30'
 """
 
 from __future__ import annotations
 
+import codecs
 import re
 from pathlib import Path
 from typing import Any
@@ -25,7 +34,15 @@ import yaml
 
 from brainspec.errors import SpecError
 
-__all__ = ["MAX_BYTES", "Dumper", "load_any", "load_spec", "load_yaml", "read_source"]
+__all__ = [
+    "MAX_BYTES",
+    "Dumper",
+    "decode_text",
+    "load_any",
+    "load_spec",
+    "load_yaml",
+    "read_source",
+]
 
 #: the largest YAML document read (bytes)
 MAX_BYTES = 50_000_000
@@ -35,6 +52,15 @@ _SEQ_TAG = "tag:yaml.org,2002:seq"
 _SCALAR_TAGS = {
     f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "timestamp")
 }
+_INT_TAG = "tag:yaml.org,2002:int"
+
+#: the largest float is just below 2**1024, about 1.8e308
+_FLOAT_BITS, _FLOAT_DIGITS = 1024, 309
+
+#: what a scalar of each tag is called in messages
+_KINDS = {"int": "an integer", "float": "a number", "bool": "true or false", "timestamp": "a date"}
+
+_UTF8_HINT = "save the file as UTF-8 (in most editors: Save As..., encoding UTF-8)"
 
 
 class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
@@ -64,24 +90,84 @@ for _cls in (_Loader, Dumper):
 
 
 class _YAMLProblem(Exception):
-    def __init__(self, line: int, message: str):
+    def __init__(self, line: int, message: str, hint: str | None = None):
         self.line = line
         self.message = message
+        self.hint = hint
 
 
-def read_source(source: str | Path) -> tuple[str, str]:
-    """``(text, name)`` from YAML text or the path of a file."""
-    is_path = isinstance(source, Path) or (
+def decode_text(raw: bytes, where: str) -> str:
+    """The UTF-8 text of a file's bytes (a byte-order mark is dropped).
+
+    Anything else (UTF-16, Latin-1, a binary file) is a :class:`SpecError` naming ``where``
+    and the line of the first bad byte, with the hint to save the file as UTF-8.
+
+    >>> decode_text(b"\\xef\\xbb\\xbfname: x", "m.yaml")
+    'name: x'
+    >>> decode_text("name: Caf\\xe9".encode("latin-1"), "m.yaml")
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: m.yaml:1: not UTF-8 text (byte 0xe9 cannot start or continue a UTF-8 character)
+      hint: save the file as UTF-8 (in most editors: Save As..., encoding UTF-8)
+    """
+    if raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)) or b"\x00" in raw:
+        raise SpecError(
+            f"{where}: not UTF-8 text (UTF-16 or UTF-32 text, or binary data)",
+            hint=_UTF8_HINT,
+        )
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = raw.count(b"\n", 0, err.start) + 1
+        raise SpecError(
+            f"{where}:{line}: not UTF-8 text "
+            f"(byte 0x{raw[err.start]:02x} cannot start or continue a UTF-8 character)",
+            hint=_UTF8_HINT,
+        ) from None
+
+
+def _is_path(source: str | Path) -> bool:
+    """A :class:`~pathlib.Path`, or one line of text ending in ``.yaml`` or ``.yml``."""
+    return isinstance(source, Path) or (
         "\n" not in source and source.strip().lower().endswith((".yaml", ".yml"))
     )
-    if not is_path:
-        return source, "<text>"
-    path = Path(source)
+
+
+def _read_file(path: Path) -> bytes:
+    """The bytes of a YAML file, or a SpecError saying why it cannot be read."""
+    if path.is_dir():
+        raise SpecError(f"{path} is a folder, not a YAML file", hint="give the path of a file")
+    if not path.exists():
+        where = "" if path.is_absolute() else f" (relative to the current folder {Path.cwd()})"
+        raise SpecError(f"no such YAML file: {path}", hint=f"check the path{where}")
     if not path.is_file():
-        raise SpecError(f"no such YAML file: {path}")
-    if path.stat().st_size > MAX_BYTES:
-        raise SpecError(f"{path}: the file is larger than {MAX_BYTES} bytes")
-    return path.read_text(encoding="utf-8"), str(path)
+        raise SpecError(f"{path} is not a regular file", hint="give the path of a YAML file")
+    try:
+        if path.stat().st_size > MAX_BYTES:
+            raise SpecError(f"{path}: the file is larger than {MAX_BYTES} bytes")
+        return path.read_bytes()
+    except OSError as err:
+        raise SpecError(
+            f"cannot read the YAML file {path}: {err.strerror or err}",
+            hint="check that the file exists and that you may read it",
+        ) from None
+
+
+def read_source(source: str | Path, name: str = "<text>") -> tuple[str, str]:
+    """``(text, name)`` from YAML text (called ``name`` in messages) or the path of a file.
+
+    >>> read_source("a: 1")
+    ('a: 1', '<text>')
+    >>> read_source("/missing/model.yaml")
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: no such YAML file: /missing/model.yaml
+      hint: check the path
+    """
+    if not _is_path(source):
+        return source, name
+    path = Path(source)
+    return decode_text(_read_file(path), str(path)), str(path)
 
 
 def load_yaml(text: str, name: str = "<text>") -> tuple[Any, dict[tuple, int]]:
@@ -96,7 +182,7 @@ def load_yaml(text: str, name: str = "<text>") -> tuple[Any, dict[tuple, int]]:
             raise SpecError(f"{name}: the document is empty")
         return _construct(loader, node, (), lines, set()), lines
     except _YAMLProblem as err:
-        raise SpecError(f"{name}:{err.line}: {err.message}") from None
+        raise SpecError(f"{name}:{err.line}: {err.message}", hint=err.hint) from None
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark or err.context_mark
         line = f":{mark.line + 1}" if mark is not None else ""
@@ -111,6 +197,54 @@ def load_yaml(text: str, name: str = "<text>") -> tuple[Any, dict[tuple, int]]:
 
 def _tag_problem(tag: str) -> str:
     return f"tag '{tag}' is not allowed; a specification holds plain data only"
+
+
+def _field(path: tuple) -> str:
+    """A key path as it is written in messages.
+
+    >>> _field(("parameters", "k", "value")), _field(("nodes", 0, "label")), _field(())
+    ('parameters.k.value', 'nodes[0].label', 'the document')
+    """
+    text = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
+    return text or "the document"
+
+
+def _shown(text: str) -> str:
+    """A scalar's text, shortened for a message."""
+    return text if len(text) <= 40 else f"{text[:20]}...{text[-10:]}"
+
+
+def _too_large(node, path: tuple) -> _YAMLProblem:
+    return _YAMLProblem(
+        node.start_mark.line + 1,
+        f"{_field(path)}: the integer {_shown(node.value)} ({len(node.value)} characters) "
+        "is too large",
+        hint="numbers in a specification must fit a float (at most about 1.8e308): "
+        "write it with an exponent, e.g. 1.5e300",
+    )
+
+
+def _scalar(loader: _Loader, node, path: tuple) -> Any:
+    """The value of a scalar node; one that cannot be built is a :class:`_YAMLProblem`.
+
+    Integers beyond a float's range are refused (Python cannot even read decimal ones of more
+    than ``sys.get_int_max_str_digits()`` digits), and dates must exist (not ``2024-02-30``).
+    """
+    try:
+        value = loader.construct_object(node, deep=True)
+    except (ValueError, KeyError, AttributeError) as err:
+        if node.tag == _INT_TAG and sum(c.isdigit() for c in node.value) > _FLOAT_DIGITS:
+            raise _too_large(node, path) from None
+        kind = _KINDS.get(node.tag.rsplit(":", 1)[-1], node.tag)
+        reason = f" ({err})" if isinstance(err, ValueError) else ""
+        raise _YAMLProblem(
+            node.start_mark.line + 1,
+            f"{_field(path)}: cannot read {_shown(node.value)!r} as {kind}{reason}",
+            hint=f"quote it to keep it as text: '{_shown(node.value)}'",
+        ) from None
+    if isinstance(value, int) and value.bit_length() > _FLOAT_BITS:
+        raise _too_large(node, path)
+    return value
 
 
 def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen: set) -> Any:
@@ -143,7 +277,7 @@ def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen
         return out_list
     if node.tag not in _SCALAR_TAGS:
         raise _YAMLProblem(line, _tag_problem(node.tag))
-    return loader.construct_object(node, deep=True)
+    return _scalar(loader, node, path)
 
 
 def _line_of(loc: tuple, lines: dict[tuple, int]) -> int | None:
@@ -155,9 +289,10 @@ def _line_of(loc: tuple, lines: dict[tuple, int]) -> int | None:
     return None
 
 
-def load_spec(cls, source: str | Path):
-    """Load a specification class (e.g. Dynamics) from YAML text or a file."""
-    text, name = read_source(source)
+def load_spec(cls, source: str | Path, *, name: str = "<text>"):
+    """Load a specification class (e.g. Dynamics) from YAML text (called ``name`` in messages)
+    or a file."""
+    text, name = read_source(source, name)
     data, lines = load_yaml(text, name)
     return _validate(cls, data, lines, name)
 
@@ -174,8 +309,12 @@ def load_any(source: str | Path):
 
 def _validate(cls, data: Any, lines: dict[tuple, int], name: str):
     if not isinstance(data, dict):
+        looks_like_a_path = isinstance(data, str) and name == "<text>" and "." in data
         raise SpecError(
-            f"{name}: expected a mapping of fields at the top, got {type(data).__name__}"
+            f"{name}: expected a mapping of fields at the top, got {type(data).__name__}",
+            hint="to read a file, give a pathlib.Path or a name ending in .yaml or .yml"
+            if looks_like_a_path
+            else None,
         )
     if cls.__name__ == "Dynamics" and "dynamics" in data:
         raise SpecError(

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -36,54 +36,81 @@ if TYPE_CHECKING:
 __all__ = ["Edges", "delays_in_steps", "distances", "edges", "from_matrices"]
 
 
-def _matrix(name: str, value: Any, *, square: bool = True) -> np.ndarray:
-    """``value`` as a 2-d float array, or a SpecError naming ``name`` and the shape."""
+def _at(origin: str | None) -> str:
+    """The prefix that names where an input came from, e.g. ``"w.csv: "``."""
+    return f"{origin}: " if origin else ""
+
+
+def _real_array(name: str, value: Any, origin: str | None = None) -> np.ndarray:
+    """``value`` as a float array; complex numbers, dates and records are refused, not cast
+    (a cast would drop the imaginary part or turn dates into day counts)."""
     try:
-        array = np.asarray(value, dtype=float)
+        array = np.asarray(value)
+        if array.dtype.kind not in "cmMV":
+            return array.astype(float)
     except (TypeError, ValueError) as err:
         raise SpecError(
-            f"{name} must be a matrix of numbers; could not read it as one ({err})",
+            f"{_at(origin)}{name} must be a matrix of numbers; could not read it as one ({err})",
             hint="give a 2-d numpy array or a list of equally long lists of numbers",
         ) from None
+    raise SpecError(
+        f"{_at(origin)}{name} holds {array.dtype} values; it must hold real numbers",
+        hint="convert it explicitly first, e.g. np.abs(x) or x.real for complex numbers",
+    )
+
+
+def _matrix(name: str, value: Any, *, square: bool = True, origin: str | None = None) -> np.ndarray:
+    """``value`` as a 2-d float array, or a SpecError naming ``name`` (read from ``origin``)
+    and the shape.
+
+    >>> _matrix("weights", [[0, 1j], [1, 0]], origin="w.npz")
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: w.npz: weights holds complex128 values; it must hold real numbers
+      hint: convert it explicitly first, e.g. np.abs(x) or x.real for complex numbers
+    """
+    array = _real_array(name, value, origin)
+    at = _at(origin)
     if array.ndim != 2:
         raise SpecError(
-            f"{name} must be a 2-d matrix; got an array of shape {array.shape}",
+            f"{at}{name} must be a 2-d matrix; got an array of shape {array.shape}",
             hint="give one row per node",
         )
     if square and array.shape[0] != array.shape[1]:
         rows, cols = array.shape
         raise SpecError(
-            f"{name} must be a square n x n matrix; got {rows} x {cols} (shape {array.shape})",
+            f"{at}{name} must be a square n x n matrix; got {rows} x {cols} (shape {array.shape})",
             hint="weights[i, j] is the edge from node j to node i: one row and column per node",
         )
     bad = np.argwhere(~np.isfinite(array))
     if bad.size:
         i, j = (int(k) for k in bad[0])
         raise SpecError(
-            f"{name}[{i}][{j}] is {array[i, j]}; every entry must be finite "
+            f"{at}{name}[{i}][{j}] is {array[i, j]}; every entry must be finite "
             f"({len(bad)} non-finite entr{'y' if len(bad) == 1 else 'ies'} in all)",
             hint="replace missing values (NaN) by 0 for 'no connection'",
         )
     return array
 
 
-def _labels(labels: Sequence[Any] | None, n: int) -> list[str] | None:
+def _labels(labels: Sequence[Any] | None, n: int, origin: str | None = None) -> list[str] | None:
     if labels is None:
         return None
+    at = _at(origin)
     if isinstance(labels, str):
-        raise SpecError("labels must be a sequence of strings, one per node; got one string")
+        raise SpecError(f"{at}labels must be a sequence of strings, one per node; got one string")
     out = [str(label).strip() for label in np.asarray(labels, dtype=object).ravel().tolist()]
     if len(out) != n:
         raise SpecError(
-            f"labels has {len(out)} entries but the weights are {n} x {n}",
+            f"{at}labels has {len(out)} entries but the weights are {n} x {n}",
             hint="give one label per node, in the order of the matrix rows",
         )
     if any(not label for label in out):
-        raise SpecError(f"labels[{[not x for x in out].index(True)}] is empty")
+        raise SpecError(f"{at}labels[{[not x for x in out].index(True)}] is empty")
     twice = [label for label, count in Counter(out).items() if count > 1]
     if twice:
         raise SpecError(
-            f"labels must be unique; repeated: {', '.join(map(repr, twice[:5]))}",
+            f"{at}labels must be unique; repeated: {', '.join(map(repr, twice[:5]))}",
             hint="make each node label unique, e.g. add a hemisphere prefix",
         )
     return out
@@ -130,6 +157,7 @@ def from_matrices(
     source: str | None = None,
     *,
     zero_diagonal: bool = False,
+    origin: Mapping[str, str] | None = None,
 ) -> Network:
     """A :class:`~brainspec.schema.Network` from a weight matrix and optional extras.
 
@@ -149,6 +177,9 @@ def from_matrices(
         Where the data come from: dataset, citation, licence.
     zero_diagonal
         Drop self-connections (set the diagonal of ``weights`` to 0).
+    origin
+        Where each input came from, e.g. ``{"weights": "w.csv"}``: a message about an input
+        starts with it (the loaders name their files so).
 
     Returns
     -------
@@ -176,42 +207,50 @@ def from_matrices(
     ...
     brainspec.errors.SpecError: labels has 1 entries but the weights are 2 x 2
       hint: give one label per node, in the order of the matrix rows
+    >>> from_matrices([[0, 1], [1, 0]], lengths=[[0, -1], [1, 0]], origin={"lengths": "l.csv"})
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: l.csv: lengths[0][1] is negative (-1.0); tract lengths are >= 0 (1 negative entry in all)
     """
     from brainspec.schema.dynamics import Parameter
     from brainspec.schema.network import Network, Node
 
-    w = _matrix("weights", weights)
+    where = dict(origin or {})
+    w = _matrix("weights", weights, origin=where.get("weights"))
     n = w.shape[0]
     if n == 0:
-        raise SpecError("weights is empty (0 x 0); a network needs at least one node")
+        at = _at(where.get("weights"))
+        raise SpecError(f"{at}weights is empty (0 x 0); a network needs at least one node")
     if zero_diagonal:
         w = w.copy()
         np.fill_diagonal(w, 0.0)
     lengths_list = None
     if lengths is not None:
-        ell = _matrix("lengths", lengths)
+        at = _at(where.get("lengths"))
+        ell = _matrix("lengths", lengths, origin=where.get("lengths"))
         if ell.shape != w.shape:
             raise SpecError(
-                f"lengths has shape {ell.shape} but weights has shape {w.shape}",
+                f"{at}lengths has shape {ell.shape} but weights has shape {w.shape}",
                 hint="give one tract length per weight (same n x n shape)",
             )
         negative = np.argwhere(ell < 0)
         if negative.size:
             i, j = (int(k) for k in negative[0])
             raise SpecError(
-                f"lengths[{i}][{j}] is negative ({ell[i, j]}); tract lengths are >= 0 "
+                f"{at}lengths[{i}][{j}] is negative ({ell[i, j]}); tract lengths are >= 0 "
                 f"({len(negative)} negative entr{'y' if len(negative) == 1 else 'ies'} in all)"
             )
         lengths_list = ell.tolist()
     centres_list = None
     if centres is not None:
-        c = _matrix("centres", centres, square=False)
+        c = _matrix("centres", centres, square=False, origin=where.get("centres"))
         if c.shape != (n, 3):
             raise SpecError(
-                f"centres has shape {c.shape} but must be {n} x 3 (one x, y, z per node)",
+                f"{_at(where.get('centres'))}centres has shape {c.shape} but must be {n} x 3 "
+                "(one x, y, z per node)",
             )
         centres_list = c.tolist()
-    names = _labels(labels, n)
+    names = _labels(labels, n, where.get("labels"))
     try:
         speed = float(conduction_speed)
     except (TypeError, ValueError):

@@ -178,6 +178,19 @@ def _read_cached(path: str) -> dict:
     return read_tvb_zip(path)
 
 
+def _read_dataset(dataset: Dataset, path: Path) -> dict:
+    """The arrays of an installed dataset; a file that cannot be read also names the package
+    to reinstall."""
+    try:
+        return _read_cached(str(path))
+    except SpecError as err:
+        reinstall = f"pip install --force-reinstall {dataset.package} if its files are damaged"
+        raise SpecError(
+            f"the connectome {dataset.name!r} cannot be read: {err.message}",
+            hint=f"{err.hint}; or {reinstall}" if err.hint else reinstall,
+        ) from None
+
+
 def from_db(name: str, conduction_speed: float = 3.0) -> Network:
     """A fresh :class:`~brainspec.schema.Network` of the named connectome.
 
@@ -191,8 +204,8 @@ def from_db(name: str, conduction_speed: float = 3.0) -> Network:
     Raises
     ------
     SpecError
-        For an unknown name (with close names), or when the package providing the dataset
-        is not installed (with the ``pip install`` line).
+        For an unknown name (with close names), when the package providing the dataset
+        is not installed (with the ``pip install`` line), or when its file is damaged.
     """
     dataset = DATASETS.get(name)
     if dataset is None:
@@ -220,7 +233,7 @@ def from_db(name: str, conduction_speed: float = 3.0) -> Network:
             "which is not installed",
             hint=f'pip install {dataset.package}   (or: pip install "brainspec[data]")',
         )
-    data = _read_cached(str(path))
+    data = _read_dataset(dataset, path)
     try:
         version = importlib.metadata.version(dataset.package)
     except importlib.metadata.PackageNotFoundError:
@@ -236,4 +249,5 @@ def from_db(name: str, conduction_speed: float = 3.0) -> Network:
         centres=data["centres"],
         conduction_speed=conduction_speed,
         source=source,
+        origin=dict.fromkeys(("weights", "lengths", "labels", "centres"), str(path)),
     )

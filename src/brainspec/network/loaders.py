@@ -15,21 +15,46 @@ file it read in ``Network.source``. Matrices are ``weights[i, j]`` = edge from `
   ``centres`` from one ``.npz``.
 - :func:`from_bids` reads a BIDS connectivity (BEP017) ``*_relmat.dense.tsv`` matrix with its
   JSON sidecar.
+
+Text files may be ``.bz2`` or ``.gz`` compressed, and must be UTF-8. A file that cannot be
+trusted is refused with a :class:`~brainspec.SpecError` naming it (and the entry, line or
+column): damaged or truncated zips and compressed files, cells that are not numbers, rows of
+different lengths, NPZ arrays of Python objects (never unpickled). Nothing larger than the
+memory budget (:mod:`brainspec.budget`) is decompressed or read: a zip entry's declared size,
+an ``.npy`` header's shape and a decompressed stream are checked before they are read in full.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "w.csv"
+>>> _ = path.write_text("0,a\\nb,0\\n")
+>>> try:
+...     from_csv(path)
+... except SpecError as err:
+...     print(err.message.replace(str(path.parent), "folder"))
+folder/w.csv line 1, column 2: 'a' is not a number
 """
 
 from __future__ import annotations
 
 import bz2
+import contextlib
+import functools
 import io
 import json
+import lzma
 import re
 import zipfile
+import zlib
+from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
+from brainspec.budget import ENVIRONMENT, array_bytes, check_memory, format_bytes, memory_limit
 from brainspec.errors import SpecError
+from brainspec.io.yaml import decode_text
 from brainspec.network.connectome import distances, from_matrices
 
 if TYPE_CHECKING:
@@ -48,6 +73,132 @@ _TVB_FILES = {
     "orientations": ("average_orientations", "orientation"),
 }
 
+#: the TVB arrays with one row per region (besides the labels)
+_PER_REGION = ("centres", "cortical", "hemispheres", "areas", "orientations")
+
+#: decompressors by file suffix (all streams of a file are read)
+_DECOMPRESSORS = {
+    ".bz2": bz2.BZ2Decompressor,
+    ".gz": functools.partial(zlib.decompressobj, wbits=31),
+}
+
+#: what zipfile, the decompressors and numpy's .npy header reader raise for damaged data
+_DAMAGED_DATA = (
+    zipfile.BadZipFile,
+    zlib.error,
+    lzma.LZMAError,
+    EOFError,
+    OSError,
+    RuntimeError,
+    NotImplementedError,
+    ValueError,
+)
+
+_DAMAGED = "the file is damaged or truncated: copy or download it again"
+_BOMB = "check the file (an entry this large may be a zip bomb)"
+_NUMBERS = (
+    "a matrix file holds numbers, with at most one row of names on top and one column of "
+    "names on the left"
+)
+
+
+class _Table(NamedTuple):
+    """A text matrix: the numbers, and the names of its columns and of its rows (or None)."""
+
+    values: np.ndarray
+    columns: list[str] | None
+    rows: list[str] | None
+
+
+# -- reading bytes -----------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def _reading(what: str) -> Iterator[None]:
+    """Turn what damaged data raise while ``what`` is read into a SpecError naming it."""
+    try:
+        yield
+    except SpecError:
+        raise
+    except _DAMAGED_DATA as err:
+        raise SpecError(f"cannot read {what}: {err}", hint=_DAMAGED) from None
+
+
+def _decompress(raw: bytes, suffix: str, what: str) -> bytes:
+    """``raw`` decompressed (every stream), never more than the memory budget.
+
+    >>> import bz2
+    >>> _decompress(bz2.compress(b"0 1") + bz2.compress(b"\\n1 0"), ".bz2", "w.txt.bz2")
+    b'0 1\\n1 0'
+    >>> _decompress(bz2.compress(b"0 1")[:-4], ".bz2", "the file 'w.txt.bz2'")
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: cannot read the file 'w.txt.bz2': the compressed data end early
+      hint: the file is damaged or truncated: copy or download it again
+    """
+    limit = memory_limit()
+    parts, size = [], 0
+    while raw:
+        decompressor = _DECOMPRESSORS[suffix]()
+        with _reading(what):
+            part = decompressor.decompress(raw, max_length=limit - size + 1)
+        size += len(part)
+        if size > limit:
+            raise SpecError(
+                f"{what} decompresses to more than the memory budget of {format_bytes(limit)}",
+                hint=f"check the file (it may be a compression bomb), or raise ${ENVIRONMENT}",
+            )
+        if not decompressor.eof:
+            raise SpecError(f"cannot read {what}: the compressed data end early", hint=_DAMAGED)
+        parts.append(part)
+        raw = decompressor.unused_data
+    return b"".join(parts)
+
+
+def _read_text(path: str | Path, what: str) -> str:
+    """The UTF-8 text of the ``what`` file (decompressed for ``.bz2`` and ``.gz``)."""
+    path = Path(path)
+    try:
+        check_memory(path.stat().st_size, f"reading the {what} file '{path}'")
+        raw = path.read_bytes()
+    except OSError as err:
+        raise SpecError(
+            f"cannot read the {what} file '{path}': {err.strerror or err}",
+            hint="check the path, and that you may read the file",
+        ) from None
+    if path.suffix in _DECOMPRESSORS:
+        raw = _decompress(raw, path.suffix, f"the {what} file '{path}'")
+    return decode_text(raw, str(path))
+
+
+def _open_zip(path: Path, failure: str, hint: str) -> zipfile.ZipFile:
+    """The zip archive at ``path``; ``failure`` starts the message when it cannot be opened."""
+    try:
+        return zipfile.ZipFile(path)
+    except OSError as err:
+        raise SpecError(
+            f"{failure} '{path}': {err.strerror or err}", hint="check the path to the file"
+        ) from None
+    except _DAMAGED_DATA as err:
+        raise SpecError(f"{failure} '{path}': {err}", hint=hint) from None
+
+
+def _read_entry(archive: zipfile.ZipFile, info: zipfile.ZipInfo, what: str) -> bytes:
+    """The bytes of one zip entry: its declared size is checked against the memory budget,
+    and never more than one byte beyond that size is read."""
+    check_memory(info.file_size, f"reading {what}", fix=_BOMB)
+    with _reading(what), archive.open(info) as entry:
+        data = entry.read(info.file_size + 1)
+    if len(data) != info.file_size:
+        raise SpecError(
+            f"cannot read {what}: it holds {len(data)} bytes, but the zip says {info.file_size}",
+            hint=_DAMAGED,
+        )
+    return data
+
+
+# -- text tables -------------------------------------------------------------------------------
+
 
 def _is_number(text: str) -> bool:
     try:
@@ -64,58 +215,94 @@ def _sniff(line: str) -> str | None:
     return None  # whitespace
 
 
-def _read_table(text: str, where: str, delimiter: str | None = None):
-    """Parse a text matrix: ``(array, labels or None)``, labels from a header row or column."""
-    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+def _data_lines(text: str) -> list[tuple[int, str]]:
+    """``(line number, line)`` of the lines that are neither blank nor ``#`` comments."""
+    return [
+        (number, line)
+        for number, line in enumerate(text.splitlines(), 1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
+
+
+def _cells(line: str, delimiter: str | None) -> list[str]:
+    parts = line.split(delimiter) if delimiter else line.split()
+    return [c.strip().strip('"').strip("'") for c in parts]
+
+
+def _check_widths(rows: list[tuple[int, list[str]]], where: str) -> None:
+    first, width = rows[0][0], len(rows[0][1])
+    for number, cells in rows:
+        if len(cells) != width:
+            raise SpecError(
+                f"{where}: rows have different numbers of values "
+                f"(line {number} has {len(cells)}, line {first} has {width})",
+                hint="every row needs one value per column; check the delimiter",
+            )
+
+
+def _numbers(rows: list[tuple[int, list[str]]], where: str) -> np.ndarray:
+    """The cells as floats; the first cell that is not a number is named by line and column."""
+    values = []
+    for number, cells in rows:
+        try:
+            values.append([float(c) for c in cells])
+        except ValueError:
+            column, cell = next((k, c) for k, c in enumerate(cells, 1) if not _is_number(c))
+            empty = " (an empty cell)" if not cell else ""
+            raise SpecError(
+                f"{where} line {number}, column {column}: {cell!r} is not a number{empty}",
+                hint=_NUMBERS,
+            ) from None
+    return np.asarray(values, dtype=float)
+
+
+def _read_table(text: str, where: str, delimiter: str | None = None) -> _Table:
+    """Parse a text matrix, with the names of a header row and of a first column if it has them.
+
+    A row is a header only when none of its cells is a number, and the first column holds names
+    only when no row starts with a number: a row or column that mixes names and numbers (such as
+    ``0,a``) is an error, never half a header.
+    """
+    lines = _data_lines(text)
     if not lines:
         raise SpecError(f"{where}: no data (the file is empty)")
-    delim = delimiter if delimiter is not None else _sniff(lines[-1])
-
-    def cells(line: str) -> list[str]:
-        return [
-            c.strip().strip('"').strip("'") for c in (line.split(delim) if delim else line.split())
-        ]
-
+    delim = delimiter if delimiter is not None else _sniff(lines[-1][1])
+    rows = [(number, _cells(line, delim)) for number, line in lines]
     header = None
-    first = cells(lines[0])
-    # names after the first cell (or a lone name): a header; a name first only: a row name
-    if not all(_is_number(c) for c in first[1:] or first):
-        header, lines = first, lines[1:]
-    if not lines:
+    if not any(_is_number(c) for c in rows[0][1]):
+        header = rows.pop(0)[1]
+    if not rows:
         raise SpecError(f"{where}: a header row but no numbers")
-    rows = [cells(ln) for ln in lines]
-    row_labels = None
-    if not all(_is_number(r[0]) for r in rows if r):
-        row_labels = [r[0] for r in rows]
-        rows = [r[1:] for r in rows]
-    widths = {len(r) for r in rows}
-    if len(widths) != 1:
-        raise SpecError(
-            f"{where}: rows have different numbers of values ({sorted(widths)})",
-            hint="every row needs one value per column; check the delimiter",
-        )
-    try:
-        array = np.asarray(rows, dtype=float)
-    except ValueError as err:
-        raise SpecError(f"{where}: not a matrix of numbers ({err})") from None
-    if header is not None and row_labels is not None and len(header) == array.shape[1] + 1:
+    row_names = None
+    if all(cells and not _is_number(cells[0]) for _, cells in rows):
+        row_names = [cells[0] for _, cells in rows]
+        rows = [(number, cells[1:]) for number, cells in rows]
+    _check_widths(rows, where)
+    values = _numbers(rows, where)
+    if header is not None and row_names is not None and len(header) == values.shape[1] + 1:
         header = header[1:]  # the corner cell above the row names
-    if header is not None and len(header) != array.shape[1]:
+    if header is not None and len(header) != values.shape[1]:
         raise SpecError(
-            f"{where}: the header row has {len(header)} names for {array.shape[1]} columns"
+            f"{where}: the header row has {len(header)} names for {values.shape[1]} columns"
         )
-    return array, header if header is not None else row_labels
+    return _Table(values, header, row_names)
 
 
-def _read_text(path: str | Path, what: str) -> str:
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as err:
-        raise SpecError(f"cannot read the {what} file '{path}': {err.strerror or err}") from None
-    if path.suffix == ".bz2":
-        raw = bz2.decompress(raw)
-    return raw.decode("utf-8-sig")
+def _node_names(table: _Table, where: str) -> list[str] | None:
+    """The node labels of a square matrix's table: its column names or its row names, which
+    must then agree (the nodes must come in the same order along both axes)."""
+    columns, rows = table.columns, table.rows
+    if columns is None or rows is None or len(columns) != len(rows):
+        return columns if columns is not None else rows  # not square: from_matrices says so
+    k = next((k for k, (c, r) in enumerate(zip(columns, rows, strict=True)) if c != r), None)
+    if k is not None:
+        raise SpecError(
+            f"{where}: the row names and the column names differ (name {k + 1}: row "
+            f"{rows[k]!r}, column {columns[k]!r})",
+            hint="weights[i, j] pairs row i with column j: list the nodes in the same order "
+            "along both axes",
+        )
+    return columns
 
 
 # -- TVB ---------------------------------------------------------------------------------------
@@ -130,11 +317,116 @@ def _zip_entry(archive: zipfile.ZipFile, prefixes: tuple[str, ...]) -> str | Non
     return None
 
 
-def _zip_text(archive: zipfile.ZipFile, name: str) -> str:
-    raw = archive.read(name)
-    if name.endswith(".bz2"):
-        raw = bz2.decompress(raw)
-    return raw.decode("utf-8-sig")
+def _tvb_text(archive: zipfile.ZipFile, name: str, path: Path) -> str:
+    what = f"the TVB connectivity zip '{path}', entry '{name}'"
+    raw = _read_entry(archive, archive.getinfo(name), what)
+    suffix = Path(name).suffix
+    if suffix in _DECOMPRESSORS:
+        raw = _decompress(raw, suffix, what)
+    return decode_text(raw, f"{path}:{name}")
+
+
+def _tvb_centres(text: str, where: str) -> tuple[list[str], np.ndarray]:
+    """The labels and ``n x 3`` positions of TVB's ``centres.txt`` (``label x y z`` lines)."""
+    labels, xyz = [], []
+    for number, line in enumerate(text.splitlines(), 1):
+        tokens = line.split()
+        if not tokens or tokens[0].startswith("#"):
+            continue
+        if len(tokens) < 4 or not all(_is_number(t) for t in tokens[1:4]):
+            raise SpecError(f"{where} line {number}: expected 'label x y z'")
+        labels.append(tokens[0])
+        xyz.append([float(t) for t in tokens[1:4]])
+    if not labels:
+        raise SpecError(f"{where}: no data (the entry is empty)")
+    centres = np.asarray(xyz, dtype=float)
+    _check_finite(centres, where)
+    return labels, centres
+
+
+def _check_finite(values: np.ndarray, where: str) -> None:
+    """Every entry of a TVB array is finite; the first that is not is named by row and column.
+
+    >>> _check_finite(np.array([[0.0, 1.0], [np.nan, 0.0]]), "c.zip:weights.txt")
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: c.zip:weights.txt row 2, column 1: nan; every entry must be finite (1 non-finite in all)
+      hint: write 0 for a missing weight or length (no connection)
+    """
+    bad = np.argwhere(~np.isfinite(values))
+    if bad.size:
+        index = tuple(int(k) for k in bad[0])
+        column = f", column {index[1] + 1}" if len(index) > 1 else ""
+        raise SpecError(
+            f"{where} row {index[0] + 1}{column}: {values[index]}; every entry must be finite "
+            f"({len(bad)} non-finite in all)",
+            hint="write 0 for a missing weight or length (no connection)",
+        )
+
+
+def _tvb_numbers(text: str, where: str, key: str) -> np.ndarray:
+    """A TVB array (a matrix for weights, lengths and orientations, else one value per line);
+    ``cortical`` and ``hemispheres`` must hold 0 or 1 and become bool arrays."""
+    if not _data_lines(text):
+        raise SpecError(f"{where}: no data (the entry is empty)")
+    ndmin = 2 if key in ("weights", "tract_lengths", "orientations") else 1
+    try:
+        values = np.loadtxt(io.StringIO(text), dtype=float, ndmin=ndmin)
+    except ValueError as err:
+        raise SpecError(
+            f"{where}: not a table of numbers ({str(err).split(';')[0]})",
+            hint="one row per line, numbers separated by spaces",
+        ) from None
+    _check_finite(values, where)
+    if key not in ("cortical", "hemispheres"):
+        return values
+    if not np.isin(values, (0, 1)).all():
+        raise SpecError(
+            f"{where}: expected 0 or 1 per region, got {values[~np.isin(values, (0, 1))][0]}"
+        )
+    return values.astype(bool)
+
+
+def _check_regions(out: dict[str, Any], origin: dict[str, str]) -> None:
+    """Every per-region array of a TVB zip has one row per row of the weights."""
+    n = len(out["weights"])
+    for key in _PER_REGION:
+        if key in out and len(out[key]) != n:
+            raise SpecError(
+                f"{origin[key]}: {len(out[key])} rows for the {n} regions of {origin['weights']}",
+                hint="one row per region, in the order of the rows of the weights",
+            )
+
+
+def _read_tvb(path: Path) -> tuple[dict[str, Any], dict[str, str]]:
+    """The arrays of a TVB connectivity zip, and the ``path:entry`` each was read from."""
+    archive = _open_zip(
+        path,
+        "cannot open the TVB connectivity zip",
+        hint="a TVB connectivity zip holds weights.txt, tract_lengths.txt and centres.txt; "
+        "the file may be damaged: copy or download it again",
+    )
+    out: dict[str, Any] = {}
+    origin: dict[str, str] = {}
+    with archive:
+        for key, prefixes in _TVB_FILES.items():
+            name = _zip_entry(archive, prefixes)
+            if name is None:
+                continue
+            text = _tvb_text(archive, name, path)
+            origin[key] = where = f"{path}:{name}"
+            if key == "centres":
+                out["labels"], out["centres"] = _tvb_centres(text, where)
+            else:
+                out[key] = _tvb_numbers(text, where, key)
+    if "weights" not in out:
+        raise SpecError(
+            f"'{path}' has no weights file",
+            hint="a TVB connectivity zip holds weights.txt, tract_lengths.txt and centres.txt",
+        )
+    _check_regions(out, origin)
+    out.setdefault("tract_lengths", None)
+    return out, origin
 
 
 def read_tvb_zip(path: str | Path) -> dict[str, Any]:
@@ -146,42 +438,14 @@ def read_tvb_zip(path: str | Path) -> dict[str, Any]:
         ``weights``, ``tract_lengths`` (``None`` if absent), ``centres`` (``n x 3``), ``labels``
         (list of str) and, where present, ``cortical`` and ``hemispheres`` (bool arrays; TVB's
         ``hemispheres`` is True for the right hemisphere), ``areas``, ``orientations``.
+
+    Raises
+    ------
+    SpecError
+        A file that is not a zip or is damaged, without weights, with an entry that is not a
+        table of finite numbers, or with a per-region entry whose rows do not match the weights.
     """
-    path = Path(path)
-    try:
-        archive = zipfile.ZipFile(path)
-    except (OSError, zipfile.BadZipFile) as err:
-        raise SpecError(f"cannot open the TVB connectivity zip '{path}': {err}") from None
-    out: dict[str, Any] = {}
-    with archive:
-        for key, prefixes in _TVB_FILES.items():
-            name = _zip_entry(archive, prefixes)
-            if name is None:
-                continue
-            text = _zip_text(archive, name)
-            where = f"{path.name}:{name}"
-            if key == "centres":
-                labels, xyz = [], []
-                for number, line in enumerate(text.splitlines(), 1):
-                    tokens = line.split()
-                    if not tokens or tokens[0].startswith("#"):
-                        continue
-                    if len(tokens) < 4 or not all(_is_number(t) for t in tokens[1:4]):
-                        raise SpecError(f"{where} line {number}: expected 'label x y z'")
-                    labels.append(tokens[0])
-                    xyz.append([float(t) for t in tokens[1:4]])
-                out["labels"], out["centres"] = labels, np.asarray(xyz, dtype=float)
-            else:
-                ndmin = 2 if key in ("weights", "tract_lengths", "orientations") else 1
-                values = np.loadtxt(io.StringIO(text), dtype=float, ndmin=ndmin)
-                out[key] = values.astype(bool) if key in ("cortical", "hemispheres") else values
-    if "weights" not in out:
-        raise SpecError(
-            f"'{path}' has no weights file",
-            hint="a TVB connectivity zip holds weights.txt, tract_lengths.txt and centres.txt",
-        )
-    out.setdefault("tract_lengths", None)
-    return out
+    return _read_tvb(Path(path))[0]
 
 
 def from_tvb_zip(
@@ -193,7 +457,7 @@ def from_tvb_zip(
     as TVB does. ``cortical``/``hemispheres``/``areas`` have no place in a Network; use
     :func:`read_tvb_zip` for them.
     """
-    data = read_tvb_zip(path)
+    data, origin = _read_tvb(Path(path))
     lengths = data["tract_lengths"]
     note = ""
     if lengths is None and "centres" in data:
@@ -205,6 +469,12 @@ def from_tvb_zip(
         centres=data.get("centres"),
         conduction_speed=conduction_speed,
         source=source or f"TVB connectivity zip '{Path(path).name}'{note}",
+        origin={
+            "weights": origin["weights"],
+            "lengths": origin.get("tract_lengths", origin.get("centres", "")),
+            "labels": origin.get("centres", ""),
+            "centres": origin.get("centres", ""),
+        },
     )
 
 
@@ -221,12 +491,13 @@ def from_csv(
     conduction_speed: float = 3.0,
     source: str | None = None,
 ) -> Network:
-    """A network from text matrices (CSV, TSV, whitespace; optionally ``.bz2``).
+    """A network from text matrices (CSV, TSV, whitespace; optionally ``.bz2`` or ``.gz``).
 
     Parameters
     ----------
     weights_path, lengths_path
-        One ``n x n`` matrix per file; lines starting with ``#`` are comments.
+        One ``n x n`` matrix per file; lines starting with ``#`` are comments. A first row of
+        names and a first column of names are the labels (both: they must agree).
     labels
         The node labels, or the path of a text file with one label per line; default: the
         weights file's header row (or first column) of names, if it has one.
@@ -235,18 +506,25 @@ def from_csv(
     delimiter
         Default: sniffed from the data (tab, comma, semicolon, bar, else whitespace).
     """
-    weights, names = _read_table(_read_text(weights_path, "weights"), str(weights_path), delimiter)
+    where = str(weights_path)
+    weights = _read_table(_read_text(weights_path, "weights"), where, delimiter)
+    names = _node_names(weights, where)
+    origin = {"weights": where, "labels": where}
     lengths = None
     if lengths_path is not None:
-        lengths, _ = _read_table(_read_text(lengths_path, "lengths"), str(lengths_path), delimiter)
+        origin["lengths"] = str(lengths_path)
+        text = _read_text(lengths_path, "lengths")
+        lengths = _read_table(text, str(lengths_path), delimiter).values
     if isinstance(labels, (str, Path)):
-        text = _read_text(labels, "labels")
-        labels = [ln.strip() for ln in text.splitlines() if ln.strip()]
+        origin["labels"] = str(labels)
+        labels = [line.strip() for _, line in _data_lines(_read_text(labels, "labels"))]
+    elif labels is not None:
+        del origin["labels"]
     if isinstance(centres, (str, Path)):
-        table, _ = _read_table(_read_text(centres, "centres"), str(centres), delimiter)
-        centres = table
+        origin["centres"] = str(centres)
+        centres = _read_table(_read_text(centres, "centres"), str(centres), delimiter).values
     return from_matrices(
-        weights,
+        weights.values,
         lengths=lengths,
         labels=labels if labels is not None else names,
         centres=centres,
@@ -254,7 +532,91 @@ def from_csv(
         source=source
         or f"text matrices '{Path(weights_path).name}'"
         + (f" and '{Path(lengths_path).name}'" if lengths_path is not None else ""),
+        origin=origin,
     )
+
+
+# -- NPZ ---------------------------------------------------------------------------------------
+
+
+def _npy_header(entry, what: str) -> tuple[tuple[int, ...], bool, np.dtype]:
+    """``(shape, fortran_order, dtype)`` from the header of an ``.npy`` stream."""
+    readers = {
+        (1, 0): np.lib.format.read_array_header_1_0,
+        (2, 0): np.lib.format.read_array_header_2_0,
+    }
+    version = np.lib.format.read_magic(entry)
+    if version not in readers:
+        raise SpecError(
+            f"cannot read {what}: .npy format version {version[0]}.{version[1]} is not read",
+            hint="save it again with numpy.savez",
+        )
+    return readers[version](entry)
+
+
+def _npy_entry(archive: zipfile.ZipFile, info: zipfile.ZipInfo, what: str) -> np.ndarray:
+    """One array of an NPZ archive, read from its header and bytes: arrays of Python objects
+    (pickles) are refused, and an array larger than its entry is never allocated."""
+    check_memory(info.file_size, f"reading {what}", fix=_BOMB)
+    with _reading(what), archive.open(info) as entry:
+        shape, fortran, dtype = _npy_header(entry, what)
+        if dtype.hasobject:
+            raise SpecError(
+                f"cannot read {what}: it holds Python objects (pickled data), which are not loaded",
+                hint="save numbers and strings only, e.g. labels=np.asarray(names, dtype=str)",
+            )
+        nbytes = array_bytes(shape, dtype.itemsize)
+        if nbytes > info.file_size:
+            raise SpecError(
+                f"cannot read {what}: its header declares {shape} x {dtype} "
+                f"({format_bytes(nbytes)}), more than the entry holds "
+                f"({format_bytes(info.file_size)})",
+                hint=_DAMAGED,
+            )
+        data = entry.read(nbytes)
+        if len(data) != nbytes:
+            raise SpecError(f"cannot read {what}: the array data end early", hint=_DAMAGED)
+        return np.frombuffer(data, dtype=dtype).reshape(shape, order="F" if fortran else "C")
+
+
+def _npz_arrays(path: Path) -> dict[str, np.ndarray]:
+    """The arrays of an ``.npz`` archive by name."""
+    archive = _open_zip(
+        path,
+        "cannot read the NPZ file",
+        hint="it is not an NPZ archive, or a damaged one: write it with "
+        "numpy.savez(path, weights=..., lengths=...)",
+    )
+    with archive:
+        return {
+            info.filename[: -len(".npy")]: _npy_entry(
+                archive, info, f"the NPZ file '{path}', array '{info.filename[: -len('.npy')]}'"
+            )
+            for info in archive.infolist()
+            if info.filename.endswith(".npy")
+        }
+
+
+def _text_item(item: Any, where: str) -> str:
+    return decode_text(item, where) if isinstance(item, bytes) else str(item)
+
+
+def _npz_labels(array: np.ndarray, where: str) -> list[str]:
+    if array.ndim != 1:
+        raise SpecError(
+            f"{where}: labels must be a 1-d array of names, one per node; got shape {array.shape}",
+            hint="save them as labels=np.asarray(names, dtype=str)",
+        )
+    return [_text_item(item, where) for item in array.tolist()]
+
+
+def _npz_source(array: np.ndarray, where: str) -> str:
+    if array.ndim != 0 or array.dtype.kind not in "US":
+        raise SpecError(
+            f"{where}: source must be one string; got {array.dtype} values of shape {array.shape}",
+            hint="save it as source=np.asarray('where the data come from, licence')",
+        )
+    return _text_item(array.item(), where)
 
 
 def from_npz(path: str | Path, conduction_speed: float = 3.0, source: str | None = None) -> Network:
@@ -263,28 +625,39 @@ def from_npz(path: str | Path, conduction_speed: float = 3.0, source: str | None
     if any, is used as the source text. Only numeric and string arrays are read (no pickles).
     """
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as archive:
-            arrays = {key: archive[key] for key in archive.files}
-    except (OSError, ValueError, zipfile.BadZipFile) as err:
-        raise SpecError(f"cannot read the NPZ file '{path}': {err}") from None
+    arrays = _npz_arrays(path)
     if "weights" not in arrays:
         raise SpecError(
-            f"'{path}' has no 'weights' array (it has: {', '.join(sorted(arrays)) or 'nothing'})"
+            f"'{path}' has no 'weights' array (it has: {', '.join(sorted(arrays)) or 'nothing'})",
+            hint="write it with numpy.savez(path, weights=..., lengths=...)",
         )
 
-    def first(*names):
-        return next((arrays[k] for k in names if k in arrays), None)
+    def first(*names: str) -> str | None:
+        return next((k for k in names if k in arrays), None)
 
-    labels = first("labels", "region_labels")
+    def where(key: str | None) -> str:
+        return f"{path}:{key}" if key else ""
+
+    lengths, labels, centres = (
+        first("lengths", "tract_lengths"),
+        first("labels", "region_labels"),
+        first("centres", "centers"),
+    )
     text = first("source")
     return from_matrices(
         arrays["weights"],
-        lengths=first("lengths", "tract_lengths"),
-        labels=None if labels is None else [str(x) for x in labels.tolist()],
-        centres=first("centres", "centers"),
+        lengths=None if lengths is None else arrays[lengths],
+        labels=None if labels is None else _npz_labels(arrays[labels], where(labels)),
+        centres=None if centres is None else arrays[centres],
         conduction_speed=conduction_speed,
-        source=source or (str(text) if text is not None else f"NPZ file '{path.name}'"),
+        source=source
+        or (_npz_source(arrays[text], where(text)) if text else f"NPZ file '{path.name}'"),
+        origin={
+            "weights": where("weights"),
+            "lengths": where(lengths),
+            "labels": where(labels),
+            "centres": where(centres),
+        },
     )
 
 
@@ -295,28 +668,53 @@ def _bids_sidecar(path: Path) -> tuple[dict, Path | None]:
     stem = re.sub(r"(\.dense)?\.tsv(\.gz)?$", "", path.name)
     for name in (f"{stem}.json", f"{stem}.dense.json"):
         candidate = path.with_name(name)
-        if candidate.is_file():
-            try:
-                return json.loads(candidate.read_text(encoding="utf-8")), candidate
-            except json.JSONDecodeError as err:
-                raise SpecError(f"the sidecar '{candidate}' is not valid JSON: {err}") from None
+        if not candidate.is_file():
+            continue
+        text = _read_text(candidate, "sidecar")
+        try:
+            sidecar = json.loads(text)
+        except (ValueError, RecursionError) as err:
+            raise SpecError(f"the sidecar '{candidate}' is not valid JSON: {err}") from None
+        if not isinstance(sidecar, dict):
+            raise SpecError(
+                f"the sidecar '{candidate}' must hold a JSON object ({{...}}); "
+                f"got {type(sidecar).__name__}"
+            )
+        return sidecar, candidate
     return {}, None
 
 
-def _bids_node_labels(sidecar: dict, folder: Path) -> list[str] | None:
+def _node_file_labels(text: str, where: str) -> list[str] | None:
+    """The labels of a BIDS node TSV: its ``label`` (or ``name``, ``node_label``, ``region``)
+    column, or None without one."""
+    rows = [(n, line.split("\t")) for n, line in enumerate(text.splitlines(), 1) if line.strip()]
+    header = [h.strip().lower() for h in rows[0][1]] if rows else []
+    column = next((c for c in ("label", "name", "node_label", "region") if c in header), None)
+    if column is None:
+        return None
+    k = header.index(column)
+    for number, cells in rows[1:]:
+        if len(cells) <= k:
+            raise SpecError(f"{where} line {number}: no {column} (column {k + 1})")
+    return [cells[k].strip() for _, cells in rows[1:]]
+
+
+def _bids_node_labels(sidecar: dict, folder: Path, where: str) -> tuple[list[str] | None, str]:
+    """The labels from the sidecar's ``NodeFiles``, and the file they come from."""
     files = sidecar.get("NodeFiles")
-    files = [files] if isinstance(files, str) else list(files or [])
+    files = [files] if isinstance(files, str) else files or []
+    if not isinstance(files, list) or not all(isinstance(f, str) for f in files):
+        raise SpecError(
+            f"{where}: NodeFiles must be a file name or a list of file names; got {files!r:.60}"
+        )
     for entry in files:
-        candidate = folder / entry if not Path(entry).is_absolute() else Path(entry)
+        candidate = folder / entry
         if candidate.suffix != ".tsv" or not candidate.is_file():
             continue
-        rows = [ln.split("\t") for ln in candidate.read_text(encoding="utf-8").splitlines() if ln]
-        header = [h.strip().lower() for h in rows[0]]
-        for column in ("label", "name", "node_label", "region"):
-            if column in header:
-                k = header.index(column)
-                return [r[k].strip() for r in rows[1:]]
-    return None
+        labels = _node_file_labels(_read_text(candidate, "node"), str(candidate))
+        if labels is not None:
+            return labels, str(candidate)
+    return None, where
 
 
 def from_bids(
@@ -337,7 +735,8 @@ def from_bids(
     length (``meas-tractLength``, ``meas-length``, ...) is used for the lengths.
     """
     path = Path(path)
-    weights, names = _read_table(_read_text(path, "relmat"), str(path), "\t")
+    table = _read_table(_read_text(path, "relmat"), str(path), "\t")
+    names = _node_names(table, str(path))
     sidecar, sidecar_path = _bids_sidecar(path)
     if lengths_path is None and (match := re.search(r"meas-([A-Za-z0-9]+)", path.name)):
         if "length" not in match.group(1).lower():
@@ -346,11 +745,18 @@ def from_bids(
                 if "length" in measure.lower() and candidate != path:
                     lengths_path = candidate
                     break
+    origin = {"weights": str(path), "labels": str(path)}
     lengths = None
     if lengths_path is not None:
-        lengths, _ = _read_table(_read_text(lengths_path, "lengths"), str(lengths_path), "\t")
-    if labels is None:
-        labels = names if names is not None else _bids_node_labels(sidecar, path.parent)
+        origin["lengths"] = str(lengths_path)
+        text = _read_text(lengths_path, "lengths")
+        lengths = _read_table(text, str(lengths_path), "\t").values
+    if labels is not None:
+        del origin["labels"]
+    elif names is not None:
+        labels = names
+    else:
+        labels, origin["labels"] = _bids_node_labels(sidecar, path.parent, str(sidecar_path))
     parts = [f"BIDS relmat '{path.name}'"]
     if lengths_path is not None:
         parts.append(f"lengths '{Path(lengths_path).name}'")
@@ -363,9 +769,10 @@ def from_bids(
     if sidecar_path is None:
         parts.append("no JSON sidecar")
     return from_matrices(
-        weights,
+        table.values,
         lengths=lengths,
         labels=labels,
         conduction_speed=conduction_speed,
         source=source or "; ".join(parts),
+        origin=origin,
     )
