@@ -251,3 +251,29 @@ def test_analysis_with_names_of_numpy_functions():
         (point,) = fixed_points(d, method=method)
         assert point.state == pytest.approx({"exp": 0.5, "sin": 1.0}), method
         assert sorted(point.eigenvalues.real) == pytest.approx([-2.0, -1.0]), method
+
+
+@pytest.mark.parametrize("backend", ["numba", "llvm"])
+def test_spec_text_never_runs_from_a_yaml_file_or_a_saved_result(backend, tmp_path):
+    """Reproduction 1 as users meet it: ``brainspec run exp.yaml`` on a file someone sent, and
+    ``load_result(f).experiment.run()`` on a result someone saved."""
+    from brainspec.cli import main
+    from brainspec.results import load_result
+
+    marker = tmp_path / "ran"
+    payload = HOSTILE_TEXT[0].format(marker=marker)
+    d = Dynamics(
+        name=payload,
+        description=payload,
+        state_variables={"x": {"equation": "-a*x", "initial_value": 1.0}},
+        parameters={"a": {"value": 1.0, "description": payload}},
+    )
+    exp = SimulationExperiment(dynamics=d, description=payload)
+    exp.integration.step_size, exp.integration.duration = 0.1, 1.0
+    spec = tmp_path / "exp.yaml"
+    spec.write_text(exp.render("yaml"))
+    saved = tmp_path / "result.nc"
+    assert main(["run", str(spec), "--backend", backend, "--output", str(saved)]) == 0
+    again = load_result(saved).experiment.run(backend)
+    assert not marker.exists()
+    assert again.integration.data.values[-1].ravel()[0] == pytest.approx(0.905**10, rel=1e-12)
