@@ -110,7 +110,7 @@ def _check_parameter_names(where: str, names) -> None:
     for name in names:
         problem = name_problem(name)
         if problem:
-            raise SpecError(f"{where}: '{name}' {problem[0]}", hint=problem[1])
+            raise SpecError(f"{where}: '{name}': {problem[0]}", hint=problem[1])
 
 
 def lower_coupling(experiment, program=None) -> CouplingProgram | None:
@@ -143,6 +143,14 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
     sided = {
         f"{s}_{side}": (s, side) for s in states for side in "ij" if f"{s}_{side}" not in generic
     }
+    taken = sorted(set(params) & (generic | set(sided) | {GX}))
+    if taken:
+        raise SpecError(
+            f"coupling.parameters: '{taken[0]}' is the name of a coupling argument "
+            "(x_i, x_j, <state>_i, <state>_j and gx are the states of the two nodes and the "
+            "summed input)",
+            hint=f"rename the parameter, e.g. '{taken[0]}_'",
+        )
     pre = parse_expression(
         coupling.pre_expression,
         known=set(params) | generic | set(sided),

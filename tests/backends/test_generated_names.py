@@ -165,7 +165,7 @@ def test_spec_text_never_runs(backend, text, tmp_path):
         ("parameters", "match", "parameter 'match': is a Python soft keyword"),
         ("parameters", "type", "parameter 'type': is a Python soft keyword"),
         ("state_variables", "class", "state variable 'class': is a Python keyword"),
-        ("parameters", "t", "parameter 't': 't' is reserved for time"),
+        ("parameters", "t", "parameter 't': is reserved for time"),
         ("parameters", "a b", "parameter 'a b': is not a valid name"),
         ("parameters", "x;import os", "parameter 'x;import os': is not a valid name"),
         ("parameters", "1x", "parameter '1x': is not a valid name"),
@@ -277,3 +277,51 @@ def test_spec_text_never_runs_from_a_yaml_file_or_a_saved_result(backend, tmp_pa
     again = load_result(saved).experiment.run(backend)
     assert not marker.exists()
     assert again.integration.data.values[-1].ravel()[0] == pytest.approx(0.905**10, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["x_i", "x_j", "v_j", "gx"])
+def test_a_coupling_parameter_cannot_take_the_name_of_a_coupling_argument(name):
+    """``x_j`` as a coupling parameter would be two arguments of one name in the kernel."""
+    from brainspec.schema import Coupling, Network
+
+    d = Dynamics(
+        state_variables={
+            "x": {"equation": "-x + c", "coupling_variable": True},
+            "v": {"equation": "-v"},
+        },
+        coupling_inputs={"c": {}},
+    )
+    exp = SimulationExperiment(
+        dynamics=d,
+        network=Network(weights=[[0.0, 1.0], [1.0, 0.0]]),
+        coupling=Coupling(post_expression="gx", parameters={name: {"value": 0.1}}),
+    )
+    with pytest.raises(SpecError, match=f"coupling.parameters: '{name}' is the name of a coupling"):
+        exp.run("numpy")
+
+
+@pytest.mark.parametrize("name", ["s1_x", "next_x", "W", "N", "x", "c", "dfun"])
+def test_coupling_parameters_shaped_like_generated_names(name):
+    from brainspec.schema import Coupling, Network
+
+    def final(parameter):
+        d = Dynamics(
+            state_variables={"x": {"equation": "-x + c", "coupling_variable": True}},
+            coupling_inputs={"c": {}},
+        )
+        d.state_variables["x"].initial_value = 1.0
+        exp = SimulationExperiment(
+            dynamics=d,
+            network=Network(weights=[[0.0, 1.0], [0.5, 0.0]]),
+            coupling=Coupling(
+                pre_expression="x_j - x_i",
+                post_expression=f"{parameter}*gx",
+                parameters={parameter: {"value": 0.3}},
+            ),
+        )
+        exp.integration.step_size, exp.integration.duration = 0.1, 2.0
+        return {b: _final(exp, b) for b in BACKENDS}
+
+    plain, shaped = final("k"), final(name)
+    for backend in BACKENDS:
+        np.testing.assert_allclose(shaped[backend], plain["numpy"], rtol=1e-12, err_msg=backend)

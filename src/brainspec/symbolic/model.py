@@ -277,7 +277,7 @@ def name_problem(name: str) -> tuple[str, str] | None:
             f"rename it, e.g. '{name}_'",
         )
     if unicodedata.normalize("NFKC", name) == TIME:
-        return ("'t' is reserved for time", "rename it")
+        return ("is reserved for time", "rename it, e.g. 't_'")
     return None
 
 
