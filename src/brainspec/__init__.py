@@ -13,6 +13,7 @@ Examples
 True
 """
 
+import brainspec.api  # noqa: F401  (the facade: what the schema's classes do beyond data)
 from brainspec._version import __version__
 from brainspec.errors import SimulationError, SpecError, UnitError
 from brainspec.schema import Dynamics, SimulationExperiment

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import json
 from dataclasses import dataclass, field
 from functools import cached_property
 from graphlib import TopologicalSorter
@@ -41,10 +42,18 @@ from sympy.core.function import AppliedUndef
 
 from brainspec.errors import refuse_deep_nesting
 from brainspec.symbolic.model import TIME, ParsedDynamics
-from brainspec.symbolic.modes import mode_expressions
+from brainspec.symbolic.modes import mode_expressions, parameter_shape
 from brainspec.symbolic.parse import called_functions, free_names
 
-__all__ = ["SMALL_FUNCTION_OPS", "Program", "Temporary", "lower", "structure_key"]
+__all__ = [
+    "MAX_PROGRAMS",
+    "SMALL_FUNCTION_OPS",
+    "Program",
+    "Temporary",
+    "lower",
+    "program_of",
+    "structure_key",
+]
 
 #: user functions with at most this many operations (and no calls) are inlined where called
 SMALL_FUNCTION_OPS = 12
@@ -324,3 +333,48 @@ def _noise_expressions(dynamics, text: str) -> list[sympy.Expr]:
     )
     per_mode = mode_expressions(dynamics, expr, "integration.noise.expression")
     return [e for _ in parsed.states for e in per_mode]
+
+
+# -- the cache of lowered programs -------------------------------------------------------------
+_PROGRAMS: dict[str, Program] = {}
+#: how many lowered programs are kept (oldest dropped first)
+MAX_PROGRAMS = 128
+#: the fields of a model that never shape its program: runtime values and prose (every other
+#: field does, so one added later keys the cache too)
+_VALUE_FIELDS = frozenset(
+    {"value", "default", "initial_value", "description", "label", "references", "model_type"}
+)
+
+
+def _structure(dynamics) -> dict:
+    """What a program depends on: the model's data without its values and prose."""
+
+    def fields(entry):
+        return {k: v for k, v in entry.items() if k not in _VALUE_FIELDS}
+
+    data = fields(dynamics.to_data())
+    for section, entries in data.items():  # name -> entry: drop the entries' value fields
+        if isinstance(entries, dict):
+            data[section] = {
+                name: fields(entry) if isinstance(entry, dict) else entry
+                for name, entry in entries.items()
+            }
+    modes = dynamics.number_of_modes
+    for name, p in dynamics.parameters.items():  # scalar, per mode or matrix: other programs
+        data.setdefault("parameters", {}).setdefault(name, {})["shape"] = parameter_shape(
+            p.value, modes
+        )
+    return data
+
+
+def program_of(experiment) -> Program:
+    """The lowered program of an experiment, cached on its structure (equations, names, noise
+    expression), so runs that differ only in values lower once."""
+    noise = experiment.integration.noise
+    expression = noise.expression if noise is not None else None
+    key = json.dumps([_structure(experiment.dynamics), expression])
+    if key not in _PROGRAMS:
+        if len(_PROGRAMS) >= MAX_PROGRAMS:
+            _PROGRAMS.pop(next(iter(_PROGRAMS)))
+        _PROGRAMS[key] = lower(experiment.dynamics, noise_expression=expression)
+    return _PROGRAMS[key]

@@ -27,7 +27,7 @@ from functools import cached_property
 import sympy
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.lower import structure_key
+from brainspec.lower import program_of, structure_key
 from brainspec.symbolic.model import TIME, name_problem
 from brainspec.symbolic.modes import element
 from brainspec.symbolic.parse import free_names, parse_expression
@@ -125,8 +125,6 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
             )
         return None
     if program is None:
-        from brainspec.simulate import program_of
-
         program = program_of(experiment)
     d = experiment.dynamics
     # a model with modes couples mode by mode: mode m of each term feeds mode m of its input

@@ -23,7 +23,6 @@ Examples
 from __future__ import annotations
 
 import contextlib
-import json
 import logging
 import math
 import sys
@@ -35,7 +34,7 @@ from brainspec.backends.codegen import KernelSpec
 from brainspec.budget import check_memory, dimensions
 from brainspec.errors import SimulationError, SpecError, did_you_mean
 from brainspec.integrators.plan import NetworkArrays, RunPlan, check_trace
-from brainspec.lower import Program, lower
+from brainspec.lower import Program, program_of
 from brainspec.lower_network import lower_coupling, lower_stimuli
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
 
@@ -45,55 +44,12 @@ __all__ = [
     "network_arrays",
     "noise_seed",
     "plan_of",
-    "program_of",
     "run_experiment",
     "steps_of",
     "sweepable_parameters",
 ]
 
 log = logging.getLogger(__name__)
-_PROGRAMS: dict[str, Program] = {}
-#: how many lowered programs are kept (oldest dropped first)
-MAX_PROGRAMS = 128
-#: the fields of a model that never shape its program: runtime values and prose (every other
-#: field does, so one added later keys the cache too)
-_VALUE_FIELDS = frozenset(
-    {"value", "default", "initial_value", "description", "label", "references", "model_type"}
-)
-
-
-def _structure(dynamics) -> dict:
-    """What a program depends on: the model's data without its values and prose."""
-
-    def fields(entry):
-        return {k: v for k, v in entry.items() if k not in _VALUE_FIELDS}
-
-    data = fields(dynamics.to_data())
-    for section, entries in data.items():  # name -> entry: drop the entries' value fields
-        if isinstance(entries, dict):
-            data[section] = {
-                name: fields(entry) if isinstance(entry, dict) else entry
-                for name, entry in entries.items()
-            }
-    modes = dynamics.number_of_modes
-    for name, p in dynamics.parameters.items():  # scalar, per mode or matrix: other programs
-        data.setdefault("parameters", {}).setdefault(name, {})["shape"] = parameter_shape(
-            p.value, modes
-        )
-    return data
-
-
-def program_of(experiment) -> Program:
-    """The lowered program of an experiment, cached on its structure (equations, names, noise
-    expression), so runs that differ only in values lower once."""
-    noise = experiment.integration.noise
-    expression = noise.expression if noise is not None else None
-    key = json.dumps([_structure(experiment.dynamics), expression])
-    if key not in _PROGRAMS:
-        if len(_PROGRAMS) >= MAX_PROGRAMS:
-            _PROGRAMS.pop(next(iter(_PROGRAMS)))
-        _PROGRAMS[key] = lower(experiment.dynamics, noise_expression=expression)
-    return _PROGRAMS[key]
 
 
 def steps_of(duration: float, dt: float, what: str) -> int:

@@ -260,7 +260,7 @@ def test_progress_bar_counts_every_step(spring, backend, capsys):
 
 def test_second_run_with_new_values_does_not_compile_again(spring):
     from brainspec.backends import numba as nb
-    from brainspec.simulate import program_of
+    from brainspec.lower import program_of
 
     exp = workshop_experiment(spring)
     exp.run("numba")

@@ -214,7 +214,7 @@ def observe(experiment, trace: np.ndarray, times: np.ndarray, dt: float, *, stat
         raise SpecError(f"observe needs a (time, state, node[, batch]) trace, not {trace.shape}")
     times = np.asarray(times, dtype=float)
     if states is None:
-        from brainspec.simulate import program_of
+        from brainspec.lower import program_of
 
         states = program_of(experiment).states
     states = list(states)

@@ -28,7 +28,25 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from brainspec.errors import SpecError
 
-__all__ = ["SpecModel", "spec_error_from_validation"]
+__all__ = ["BEHAVIOUR", "SpecModel", "behaviour", "spec_error_from_validation"]
+
+#: what the specification classes do beyond holding data (parse, run, analyse, plot, render,
+#: load), by ``"Class.method"``: registered by :mod:`brainspec.api`, the facade, so that the
+#: schema imports nothing above itself
+BEHAVIOUR: dict[str, Any] = {}
+
+
+def behaviour(name: str):
+    """The implementation of ``name`` (``"Dynamics.fixed_points"``) that :mod:`brainspec.api`
+    registered (``import brainspec`` registers them all).
+
+    >>> behaviour("Dynamics.render").__module__
+    'brainspec.api'
+    """
+    try:
+        return BEHAVIOUR[name]
+    except KeyError:
+        raise RuntimeError(f"{name} is provided by brainspec.api: import brainspec") from None
 
 
 _TYPE_TAGS = frozenset({"float", "int", "str", "bool", "dict", "list", "none", "constrained-float"})

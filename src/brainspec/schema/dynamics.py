@@ -23,12 +23,12 @@ True
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError
-from brainspec.schema.base import SpecModel
+from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.parts import (
     CouplingInput,
     DerivedParameter,
@@ -40,9 +40,6 @@ from brainspec.schema.parts import (
     Range,
     StateVariable,
 )
-
-if TYPE_CHECKING:
-    from brainspec.symbolic.model import ParsedDynamics
 
 __all__ = [
     "CouplingInput",
@@ -163,19 +160,16 @@ class Dynamics(SpecModel):
         return super().to_data()
 
     # -- reading the equations -------------------------------------------------------------
-    def parsed(self) -> ParsedDynamics:
-        """The model's equations parsed to sympy, checked, in evaluation order (cached)."""
-        from brainspec.symbolic.model import parse_dynamics
+    def parsed(self):
+        """The model's equations parsed to sympy, checked, in evaluation order (cached): a
+        :class:`~brainspec.symbolic.model.ParsedDynamics`."""
+        return behaviour("Dynamics.parsed")(self)
 
-        return parse_dynamics(self)
-
-    def scalar_form(self) -> ParsedDynamics:
+    def scalar_form(self):
         """:meth:`parsed` with the modes written out (``xi[0]``, ``xi[1]``, ...; see
         :mod:`brainspec.symbolic.modes`): what the lowering compiles. The same as :meth:`parsed`
         for a model with one mode."""
-        from brainspec.symbolic.model import parse_scalar
-
-        return parse_scalar(self)
+        return behaviour("Dynamics.scalar_form")(self)
 
     def validate(self) -> Dynamics:
         """Check the whole model; raise :class:`brainspec.SpecError` naming the first problems.
@@ -214,9 +208,7 @@ class Dynamics(SpecModel):
         >>> d.check_units()  # doctest: +ELLIPSIS
         ["state variable 'v': ..."]
         """
-        from brainspec.symbolic.model import check_units
-
-        return check_units(self)
+        return behaviour("Dynamics.check_units")(self)
 
     # -- rendering and loading ---------------------------------------------------------------
     def render(self, format: str = "yaml") -> str:
@@ -231,9 +223,7 @@ class Dynamics(SpecModel):
         \\dot{x} &= - a x
         \\end{aligned}
         """
-        from brainspec.render import render
-
-        return render(self, format)
+        return behaviour("Dynamics.render")(self, format)
 
     def _repr_markdown_(self) -> str:
         return self.render("markdown")
@@ -248,30 +238,22 @@ class Dynamics(SpecModel):
         >>> d.jacobian(at={"x": 0.0, "v": 0.0}).tolist()
         [[0.0, 1.0], [-1.0, 0.0]]
         """
-        from brainspec.analysis.fixedpoints import jacobian
-
-        return jacobian(self, at=at, **fixed)
+        return behaviour("Dynamics.jacobian")(self, at=at, **fixed)
 
     def fixed_points(self, domain=None, **options):
         """Every equilibrium in the state variables' domains, with eigenvalues and stability.
 
         See :func:`brainspec.analysis.fixedpoints.fixed_points`.
         """
-        from brainspec.analysis.fixedpoints import fixed_points
-
-        return fixed_points(self, domain=domain, **options)
+        return behaviour("Dynamics.fixed_points")(self, domain=domain, **options)
 
     def nullclines(self, x: str, y: str, **options):
         """The nullclines of ``x`` and ``y`` as curves (see :mod:`brainspec.analysis.nullclines`)."""
-        from brainspec.analysis.nullclines import nullclines
-
-        return nullclines(self, x, y, **options)
+        return behaviour("Dynamics.nullclines")(self, x, y, **options)
 
     def vector_field(self, x: str, y: str, **options):
         """The vector field on a grid over the domains of ``x`` and ``y``, in one vectorised call."""
-        from brainspec.analysis.nullclines import vector_field
-
-        return vector_field(self, x, y, **options)
+        return behaviour("Dynamics.vector_field")(self, x, y, **options)
 
     def plot(self, *variables: str, kind: str = "timeseries", **options):
         """Plot the model: ``timeseries``, ``vectorfield``, ``phase``, ``phaseplane`` or
@@ -279,9 +261,7 @@ class Dynamics(SpecModel):
 
         See :func:`brainspec.plot.dynamics.plot_dynamics` for the options of each kind.
         """
-        from brainspec.plot.dynamics import plot_dynamics
-
-        return plot_dynamics(self, *variables, kind=kind, **options)
+        return behaviour("Dynamics.plot")(self, *variables, kind=kind, **options)
 
     # -- the model database ------------------------------------------------------------------
     @classmethod
@@ -293,9 +273,7 @@ class Dynamics(SpecModel):
         >>> "JansenRit" in Dynamics.list_db(model_type="neural_mass")
         True
         """
-        from brainspec.models import list_models
-
-        return list_models(model_type)
+        return behaviour("Dynamics.list_db")(model_type)
 
     @classmethod
     def from_db(cls, name: str) -> Dynamics:
@@ -306,16 +284,12 @@ class Dynamics(SpecModel):
         >>> list(Dynamics.from_db("JansenRit").state_variables)
         ['y0', 'y1', 'y2', 'y3', 'y4', 'y5']
         """
-        from brainspec.models import load_model
-
-        return load_model(name)
+        return behaviour("Dynamics.from_db")(name)
 
     @classmethod
     def db_overview(cls):
         """A table of the database: name, type, states, parameters, reference."""
-        from brainspec.models import overview
-
-        return overview()
+        return behaviour("Dynamics.db_overview")()
 
     @classmethod
     def from_yaml(cls, source: str | Path) -> Dynamics:
@@ -326,6 +300,4 @@ class Dynamics(SpecModel):
         >>> Dynamics.from_yaml("name: Decay\\nstate_variables:\\n  x: {equation: {rhs: -x}}\\n").name
         'Decay'
         """
-        from brainspec.io.yaml import load_spec
-
-        return load_spec(cls, source)
+        return behaviour("Dynamics.from_yaml")(cls, source)

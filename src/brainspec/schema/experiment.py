@@ -18,7 +18,7 @@ from typing import Annotated, Any
 from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.schema.base import SpecModel
+from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.continuation import Continuation
 from brainspec.schema.dynamics import Dynamics, Equation
 from brainspec.schema.exploration import Exploration
@@ -241,15 +241,11 @@ class SimulationExperiment(SpecModel):
         >>> exp.run().integration.data.shape
         (10, 1)
         """
-        from brainspec.simulate import run_experiment
-
-        return run_experiment(self, backend, **options)
+        return behaviour("SimulationExperiment.run")(self, backend, **options)
 
     def render(self, format: str = "yaml") -> str:
         """Render as ``"yaml"`` (lossless) or ``"markdown"`` (a report)."""
-        from brainspec.render import render
-
-        return render(self, format)
+        return behaviour("SimulationExperiment.render")(self, format)
 
     def _repr_markdown_(self) -> str:
         return self.render("markdown")
@@ -257,6 +253,4 @@ class SimulationExperiment(SpecModel):
     @classmethod
     def from_yaml(cls, source: str | Path) -> SimulationExperiment:
         """Load an experiment from YAML text or a file (safe loader)."""
-        from brainspec.io.yaml import load_spec
-
-        return load_spec(cls, source)
+        return behaviour("SimulationExperiment.from_yaml")(cls, source)

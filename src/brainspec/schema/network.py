@@ -23,7 +23,7 @@ from typing import Annotated, ClassVar
 from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError
-from brainspec.schema.base import SpecModel
+from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.dynamics import Parameter
 
 __all__ = ["Coupling", "Network", "Node", "Stimulus"]
@@ -146,23 +146,19 @@ class Network(SpecModel):
         >>> Network.from_matrices([[0, 1], [1, 0]], labels=["a", "b"]).labels
         ['a', 'b']
         """
-        from brainspec.network import from_matrices
-
-        return from_matrices(weights, lengths, labels, centres, conduction_speed, source)
+        return behaviour("Network.from_matrices")(
+            weights, lengths, labels, centres, conduction_speed, source
+        )
 
     @classmethod
     def list_db(cls) -> list[str]:
         """Names of the connectomes available here (see :data:`brainspec.network.DATASETS`)."""
-        from brainspec.network import list_db
-
-        return list_db()
+        return behaviour("Network.list_db")()
 
     @classmethod
     def from_db(cls, name: str, conduction_speed: float = 3.0) -> Network:
         """A fresh copy of a named connectome, e.g. ``"connectivity_76"`` (needs tvb-data)."""
-        from brainspec.network import from_db
-
-        return from_db(name, conduction_speed)
+        return behaviour("Network.from_db")(name, conduction_speed)
 
     @property
     def conduction_speed(self) -> float:
@@ -203,9 +199,7 @@ class Coupling(SpecModel):
         >>> len(Coupling.list_db())
         8
         """
-        from brainspec.network.couplings import list_couplings
-
-        return list_couplings()
+        return behaviour("Coupling.list_db")()
 
     @classmethod
     def from_db(cls, name: str, parameters: dict[str, float] | None = None) -> Coupling:
@@ -216,9 +210,7 @@ class Coupling(SpecModel):
         >>> Coupling.from_db("Linear", parameters={"a": 0.1}).parameters["a"].value
         0.1
         """
-        from brainspec.network.couplings import coupling_from_db
-
-        return coupling_from_db(name, parameters)
+        return behaviour("Coupling.from_db")(name, parameters)
 
     @model_validator(mode="after")
     def _names(self) -> Coupling:

@@ -96,8 +96,9 @@ class NetworkCoupling:
 
 def network_coupling(experiment, program=None) -> NetworkCoupling | None:
     """The :class:`NetworkCoupling` of ``experiment`` (``None`` without a coupling)."""
+    from brainspec.lower import program_of
     from brainspec.lower_network import NODES, lower_coupling
-    from brainspec.simulate import network_arrays, program_of
+    from brainspec.simulate import network_arrays
 
     program = program or program_of(experiment)
     cp = lower_coupling(experiment, program)

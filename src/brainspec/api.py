@@ -1,0 +1,174 @@
+"""The facade: what ``Dynamics``, ``SimulationExperiment``, ``Network`` and ``Coupling`` do
+beyond holding data.
+
+The schema (:mod:`brainspec.schema`) is the ground floor: plain, validated data that imports
+nothing above itself. Its convenience methods (``Dynamics.fixed_points``,
+``SimulationExperiment.run``, ``Network.from_db`` ...) keep their signatures and docstrings there
+and call the implementation registered here under ``"Class.method"``
+(:func:`brainspec.schema.base.behaviour`). This module is the one place allowed to import
+upward: each implementation imports the layer that does the work when it is first called, so
+``import brainspec`` stays light. ``import brainspec`` imports this module, so every method
+works whichever part of brainspec was imported first.
+
+Examples
+--------
+>>> from brainspec.schema.base import BEHAVIOUR
+>>> sorted(name for name in BEHAVIOUR if name.startswith("SimulationExperiment."))
+['SimulationExperiment.from_yaml', 'SimulationExperiment.render', 'SimulationExperiment.run']
+"""
+
+from __future__ import annotations
+
+from brainspec.schema.base import BEHAVIOUR
+
+__all__: list[str] = []
+
+
+def _provides(name: str):
+    """Register the decorated function as the behaviour ``name`` of the schema."""
+
+    def register(function):
+        BEHAVIOUR[name] = function
+        return function
+
+    return register
+
+
+# -- Dynamics: its equations ------------------------------------------------------------------
+@_provides("Dynamics.parsed")
+def _parsed(dynamics):
+    from brainspec.symbolic.model import parse_dynamics
+
+    return parse_dynamics(dynamics)
+
+
+@_provides("Dynamics.scalar_form")
+def _scalar_form(dynamics):
+    from brainspec.symbolic.model import parse_scalar
+
+    return parse_scalar(dynamics)
+
+
+@_provides("Dynamics.check_units")
+def _check_units(dynamics):
+    from brainspec.symbolic.model import check_units
+
+    return check_units(dynamics)
+
+
+# -- rendering and files ---------------------------------------------------------------------
+@_provides("Dynamics.render")
+@_provides("SimulationExperiment.render")
+def _render(spec, format: str):
+    from brainspec.render import render
+
+    return render(spec, format)
+
+
+@_provides("Dynamics.from_yaml")
+@_provides("SimulationExperiment.from_yaml")
+def _from_yaml(cls, source):
+    from brainspec.io.yaml import load_spec
+
+    return load_spec(cls, source)
+
+
+# -- analysis and plots -------------------------------------------------------------------------
+@_provides("Dynamics.jacobian")
+def _jacobian(dynamics, at=None, **fixed):
+    from brainspec.analysis.fixedpoints import jacobian
+
+    return jacobian(dynamics, at=at, **fixed)
+
+
+@_provides("Dynamics.fixed_points")
+def _fixed_points(dynamics, domain=None, **options):
+    from brainspec.analysis.fixedpoints import fixed_points
+
+    return fixed_points(dynamics, domain=domain, **options)
+
+
+@_provides("Dynamics.nullclines")
+def _nullclines(dynamics, x: str, y: str, **options):
+    from brainspec.analysis.nullclines import nullclines
+
+    return nullclines(dynamics, x, y, **options)
+
+
+@_provides("Dynamics.vector_field")
+def _vector_field(dynamics, x: str, y: str, **options):
+    from brainspec.analysis.nullclines import vector_field
+
+    return vector_field(dynamics, x, y, **options)
+
+
+@_provides("Dynamics.plot")
+def _plot(dynamics, *variables: str, kind: str = "timeseries", **options):
+    from brainspec.plot.dynamics import plot_dynamics
+
+    return plot_dynamics(dynamics, *variables, kind=kind, **options)
+
+
+# -- running ------------------------------------------------------------------------------------
+@_provides("SimulationExperiment.run")
+def _run(experiment, backend: str = "auto", **options):
+    from brainspec.simulate import run_experiment
+
+    return run_experiment(experiment, backend, **options)
+
+
+# -- databases: models, connectomes, couplings ----------------------------------------------------
+@_provides("Dynamics.list_db")
+def _list_models(model_type=None):
+    from brainspec.models import list_models
+
+    return list_models(model_type)
+
+
+@_provides("Dynamics.from_db")
+def _load_model(name: str):
+    from brainspec.models import load_model
+
+    return load_model(name)
+
+
+@_provides("Dynamics.db_overview")
+def _overview():
+    from brainspec.models import overview
+
+    return overview()
+
+
+@_provides("Network.from_matrices")
+def _from_matrices(weights, lengths, labels, centres, conduction_speed, source):
+    from brainspec.network import from_matrices
+
+    return from_matrices(weights, lengths, labels, centres, conduction_speed, source)
+
+
+@_provides("Network.list_db")
+def _list_connectomes():
+    from brainspec.network import list_db
+
+    return list_db()
+
+
+@_provides("Network.from_db")
+def _load_connectome(name: str, conduction_speed: float):
+    from brainspec.network import from_db
+
+    return from_db(name, conduction_speed)
+
+
+@_provides("Coupling.list_db")
+def _list_couplings():
+    from brainspec.network.couplings import list_couplings
+
+    return list_couplings()
+
+
+@_provides("Coupling.from_db")
+def _load_coupling(name: str, parameters):
+    from brainspec.network.couplings import coupling_from_db
+
+    return coupling_from_db(name, parameters)
