@@ -44,13 +44,13 @@ def cold_caches():
     The first run in the process also pays its backend's one-off initialisation (numba's is
     about 0.5 s, llvm's a few milliseconds).
     """
-    from brainspec import simulate
     from brainspec.backends import llvm
     from brainspec.backends import numba as nb
+    from brainspec.lower import program
     from brainspec.symbolic import model
 
     os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
-    simulate._PROGRAMS.clear()
+    program._PROGRAMS.clear()
     model._parse_cached.cache_clear()
     model._scalar_cached.cache_clear()
     nb._CACHE.clear()

@@ -114,7 +114,7 @@ if __name__ == "__main__":
     hand()
     hand_time = best_of(hand, repeat=3)
     from brainspec.backends.registry import get_backend
-    from brainspec.simulate import make_plan
+    from brainspec.engine.run import make_plan
 
     for backend in ("llvm", "numba"):
         exp = experiment()

@@ -17,9 +17,9 @@ from _timing import best_of, report
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
 from brainspec import Dynamics, SimulationExperiment
+from brainspec.engine.run import make_plan
 from brainspec.network import small_world
 from brainspec.schema import Coupling, Network
-from brainspec.simulate import make_plan
 
 DT, DURATION = 0.1, 1000.0
 TVB_PUBLISHED_S = 9.0

@@ -25,10 +25,8 @@ TABLEAUX = "brainspec.integrators.tableaux"
 LAYERS = {
     "brainspec.schema": FOUNDATION | {TABLEAUX},
     "brainspec.symbolic": FOUNDATION | {"brainspec.schema"},
-    "brainspec.lower": FOUNDATION | {"brainspec.schema", "brainspec.symbolic"},
-    "brainspec.lower_network": FOUNDATION
-    | {"brainspec.schema", "brainspec.symbolic", "brainspec.lower"},
-    TABLEAUX: {"brainspec.errors"},
+    "brainspec.lower": FOUNDATION | {"brainspec.schema", "brainspec.symbolic", TABLEAUX},
+    "brainspec.integrators": {"brainspec.errors"},
 }
 
 

@@ -20,10 +20,10 @@ from brainspec.budget import (
     format_bytes,
     memory_limit,
 )
+from brainspec.engine.run import make_plan
 from brainspec.explore import execute
 from brainspec.explore.sweeps import members_of
 from brainspec.schema import Coupling, Exploration, ExplorationAxis, Network, Range
-from brainspec.simulate import make_plan
 
 
 @pytest.fixture(autouse=True)

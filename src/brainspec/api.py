@@ -112,7 +112,7 @@ def _plot(dynamics, *variables: str, kind: str = "timeseries", **options):
 # -- running ------------------------------------------------------------------------------------
 @_provides("SimulationExperiment.run")
 def _run(experiment, backend: str = "auto", **options):
-    from brainspec.simulate import run_experiment
+    from brainspec.engine.run import run_experiment
 
     return run_experiment(experiment, backend, **options)
 

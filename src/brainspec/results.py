@@ -139,7 +139,7 @@ class ExplorationResult:
     @classmethod
     def assemble(cls, experiment, exploration, members, data, failures) -> ExplorationResult:
         """Label the members' kept data ``(n_members, rows, states, nodes)``."""
-        from brainspec.simulate import plan_of
+        from brainspec.engine.run import plan_of
 
         plan = plan_of(experiment, batch=1)
         data = data.reshape(*members.shape, *data.shape[1:])

@@ -12,9 +12,9 @@ import pytest
 
 import brainspec.backends.numba as nb
 from brainspec import Dynamics, SimulationExperiment
-from brainspec.integrators.plan import time_chunks
+from brainspec.engine.run import make_plan
+from brainspec.lower.plan import time_chunks
 from brainspec.schema import Noise
-from brainspec.simulate import make_plan
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -118,7 +118,7 @@ def probe_plan(members, *, noise=True, transient=2.0, dynamics=PROBE, method="He
 @pytest.fixture
 def small_chunks(monkeypatch):
     """Chunks of a few steps, so that states, statistics and noise cross chunk boundaries."""
-    monkeypatch.setattr("brainspec.integrators.plan.CHUNK_ELEMENTS", 4000)
+    monkeypatch.setattr("brainspec.lower.plan.CHUNK_ELEMENTS", 4000)
 
 
 @pytest.mark.parametrize("members", [130, 64, 16])

@@ -15,8 +15,8 @@ import pytest
 import brainspec.backends.numba as nb
 import brainspec.backends.numpy as ref
 from brainspec import Dynamics, SimulationExperiment
+from brainspec.engine.run import make_plan
 from brainspec.schema import Noise, Range
-from brainspec.simulate import make_plan
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-12}
 
@@ -111,7 +111,7 @@ def test_additive_noise_matches_numpy_and_the_seed(spring, engine):
 
 
 def test_additive_noise_over_several_chunks(spring, monkeypatch, engine):
-    monkeypatch.setattr("brainspec.integrators.plan.CHUNK_ELEMENTS", 64)
+    monkeypatch.setattr("brainspec.lower.plan.CHUNK_ELEMENTS", 64)
     plan = make_plan(experiment(spring, noise=Noise(intensity=0.01, seed=7)))
     assert plan.chunk_steps() < plan.n_steps
     fast, slow = both(engine, plan)
@@ -250,7 +250,7 @@ _SCRIPT = textwrap.dedent(
     assert "numba" not in sys.modules  # importing brainspec does not import numba
     from brainspec import Dynamics, SimulationExperiment
     from brainspec.backends import numba as nb
-    from brainspec.simulate import make_plan
+    from brainspec.engine.run import make_plan
 
     d = Dynamics(name="CacheProbe", state_variables={"x": {"equation": "-x", "initial_value": 1}})
     exp = SimulationExperiment(dynamics=d)

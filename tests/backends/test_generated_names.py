@@ -17,8 +17,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from brainspec import Dynamics, SimulationExperiment, SpecError
-from brainspec.backends.codegen import KernelSpec, kernel_source
-from brainspec.lower import lower
+from brainspec.lower.kernel import KernelSpec, kernel_source
+from brainspec.lower.program import lower
 from brainspec.schema import Noise
 
 BACKENDS = ("numpy", "numba", "llvm", "jax")

@@ -10,8 +10,8 @@ jax = pytest.importorskip("jax")
 from brainspec import Dynamics, SimulationExperiment  # noqa: E402
 from brainspec.backends import jax as jax_backend  # noqa: E402
 from brainspec.backends import numpy as numpy_backend  # noqa: E402
+from brainspec.engine.run import make_plan  # noqa: E402
 from brainspec.schema import Noise  # noqa: E402
-from brainspec.simulate import make_plan  # noqa: E402
 
 
 def _experiment(dynamics, method="Heun", dt=1.0, duration=900.0, **integration):
@@ -167,7 +167,7 @@ def test_transient_rows_dropped(spring):
 
 
 def test_chunks_agree_with_one_chunk(spring, monkeypatch):
-    import brainspec.integrators.plan as plan_module
+    import brainspec.lower.plan as plan_module
 
     exp = _experiment(spring, "Heun", duration=100.0, transient_time=25.0)
     exp.integration.noise = Noise(intensity=1e-3, seed=3)

@@ -22,8 +22,8 @@ import brainspec.backends.numpy as ref
 from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.backends.members import worker_threads
 from brainspec.backends.registry import get_backend
+from brainspec.engine.run import make_plan
 from brainspec.schema import Coupling, Network, Noise, Stimulus
-from brainspec.simulate import make_plan
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -186,7 +186,7 @@ _SCRIPT = textwrap.dedent(
     import sys
     from brainspec import Dynamics, SimulationExperiment
     from brainspec.backends import llvm
-    from brainspec.simulate import make_plan
+    from brainspec.engine.run import make_plan
 
     d = Dynamics(name="ObjectProbe", state_variables={"x": {"equation": "-x", "initial_value": 1}})
     exp = SimulationExperiment(dynamics=d)

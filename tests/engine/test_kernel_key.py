@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from brainspec import Dynamics, SimulationExperiment
+from brainspec.engine.run import make_plan
 from brainspec.schema import Coupling, Network, Noise, Stimulus
-from brainspec.simulate import make_plan
 
 #: a body too long to be inlined (more than ``SMALL_FUNCTION_OPS`` operations)
 BODY = "q + 0.1*sin(q) + 0.01*cos(2*q) - 0.001*q**3 + tanh(q/3)"
@@ -135,7 +135,7 @@ def test_the_key_is_the_same_in_every_process(base_key):
 
     code = (
         "import sys; sys.path.insert(0, sys.argv[1]); from test_kernel_key import base; "
-        "from brainspec.simulate import make_plan; print(make_plan(base()).kernel.key)"
+        "from brainspec.engine.run import make_plan; print(make_plan(base()).kernel.key)"
     )
     here = str(__import__("pathlib").Path(__file__).parent)
     out = subprocess.run(

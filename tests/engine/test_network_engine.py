@@ -143,7 +143,7 @@ def test_node_wise_parameters_need_one_value_per_node():
 
 
 def test_node_wise_initial_values():
-    from brainspec.simulate import make_plan
+    from brainspec.engine.run import make_plan
 
     exp = experiment()
     exp.dynamics.state_variables["x"].initial_value = [0.5, -1.0, 2.0]

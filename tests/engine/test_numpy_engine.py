@@ -7,8 +7,8 @@ import pytest
 
 from brainspec import Dynamics, SimulationError, SimulationExperiment, SpecError, load_result
 from brainspec.backends import numpy as numpy_backend
+from brainspec.engine.run import make_plan
 from brainspec.schema import Noise, Range
-from brainspec.simulate import make_plan
 
 
 def workshop_experiment(spring, duration=900.0, dt=1.0, method="Heun"):
@@ -260,7 +260,7 @@ def test_progress_bar_counts_every_step(spring, backend, capsys):
 
 def test_second_run_with_new_values_does_not_compile_again(spring):
     from brainspec.backends import numba as nb
-    from brainspec.lower import program_of
+    from brainspec.lower.program import program_of
 
     exp = workshop_experiment(spring)
     exp.run("numba")

@@ -9,9 +9,9 @@ import pytest
 
 from brainspec import Dynamics, SimulationError, SimulationExperiment, SpecError
 from brainspec.backends import numpy as numpy_backend
-from brainspec.integrators.adaptive import adaptive_plan, jacobian_source, simulate_adaptive
+from brainspec.engine.adaptive import adaptive_plan, jacobian_source, simulate_adaptive
+from brainspec.engine.run import make_plan
 from brainspec.schema import Network, Noise
-from brainspec.simulate import make_plan
 
 ON_NUMPY = [("numpy", "dopri5"), ("numpy", "lsoda")]
 ON_JAX = [("jax", "dopri5"), ("jax", "tsit5")]
@@ -126,7 +126,7 @@ def test_unknown_engine_raises(spring):
 
 
 def test_lsoda_exact_jacobian_with_abs_and_minmax():
-    from brainspec.lower import lower
+    from brainspec.lower.program import lower
 
     d = Dynamics(
         state_variables={
@@ -142,7 +142,7 @@ def test_lsoda_exact_jacobian_with_abs_and_minmax():
 
 
 def test_lsoda_without_a_printable_jacobian_differences_it():
-    from brainspec.lower import lower
+    from brainspec.lower.program import lower
 
     d = Dynamics(state_variables={"x": {"equation": "-x + 0.1*floor(3*x)", "initial_value": 2.0}})
     assert jacobian_source(lower(d)) is None

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from brainspec.backends.codegen import KernelSpec, kernel_source
 from brainspec.backends.numpy import namespace
-from brainspec.lower import lower
-from brainspec.simulate import _derived_parameters
+from brainspec.engine.run import _derived_parameters
+from brainspec.lower.kernel import KernelSpec, kernel_source
+from brainspec.lower.program import lower
 from brainspec.symbolic.modes import parameter_value
 
 

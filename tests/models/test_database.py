@@ -90,7 +90,7 @@ def test_model_sweep_in_compiled_blocks_matches_numpy(name, backend):
     import importlib
 
     from brainspec.backends import numpy as numpy_backend
-    from brainspec.simulate import make_plan, sweepable_parameters
+    from brainspec.engine.run import make_plan, sweepable_parameters
 
     engine = importlib.import_module(f"brainspec.backends.{backend}")
     exp = SimulationExperiment(dynamics=load_model(name))

@@ -10,7 +10,7 @@ import pytest
 import sympy
 
 from brainspec import Dynamics, SimulationExperiment, SpecError
-from brainspec.lower_network import NODES, lower_coupling
+from brainspec.lower.network import NODES, lower_coupling
 from brainspec.network import COUPLINGS, coupling_from_db, list_couplings, ring
 from brainspec.symbolic.parse import free_names, parse_expression
 

@@ -41,7 +41,7 @@ _CACHE_SIZE = 64
 
 def program(dynamics):
     """The lowered program of ``dynamics`` (shared with the simulator's cache)."""
-    from brainspec.lower import program_of
+    from brainspec.lower.program import program_of
 
     dynamics.validate()
     return program_of(SimpleNamespace(dynamics=dynamics, integration=SimpleNamespace(noise=None)))

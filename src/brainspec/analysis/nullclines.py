@@ -1,7 +1,7 @@
 """The vector field on a grid and the nullclines of two state variables.
 
 Both evaluate the model's generated ``dfun`` (the code every backend runs, see
-:mod:`brainspec.backends.codegen`) once on whole numpy grids: no Python loop over grid points.
+:mod:`brainspec.lower.kernel`) once on whole numpy grids: no Python loop over grid points.
 The other states are held at ``fixed`` values or their initial values; coupling inputs are 0
 unless given in ``fixed``.
 
@@ -35,8 +35,8 @@ __all__ = ["evaluate_field", "nullclines", "vector_field"]
 
 def evaluate_field(st: Setting, grids: dict[str, np.ndarray]) -> list[np.ndarray]:
     """The free states' derivatives on numpy arrays (one call of the generated ``dfun``)."""
-    from brainspec.backends.codegen import KernelSpec
     from brainspec.backends.numpy import compile_kernel
+    from brainspec.lower.kernel import KernelSpec
 
     prog = st.program
     dfun = compile_kernel(KernelSpec(prog, "Euler"))["dfun"]

@@ -104,8 +104,8 @@ def trajectories(
         for infinity is drawn up to where it is finite).
     """
     from brainspec.backends.registry import get_backend
+    from brainspec.engine.run import make_plan
     from brainspec.schema import SimulationExperiment
-    from brainspec.simulate import make_plan
 
     experiment = SimulationExperiment(dynamics=dynamics)
     if duration is not None:

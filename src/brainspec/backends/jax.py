@@ -1,12 +1,12 @@
 """The jax backend: the generated step scanned with ``jax.lax.scan``, jit-compiled, on CPU or GPU.
 
-The kernel source of :mod:`brainspec.backends.codegen` is executed in a ``jax.numpy`` namespace,
+The kernel source of :mod:`brainspec.lower.kernel` is executed in a ``jax.numpy`` namespace,
 together with a small wrapper (:data:`SCAN_WRAPPER`, shown by :func:`render_source`) that scans the
 step over one chunk of time. The generated step is elementwise, so arrays of shape
 ``(n_nodes, n_batch)`` vectorise nodes and batch members directly (no ``vmap``).
 
 Semantics are the numpy backend's: the same chunks
-(:func:`~brainspec.integrators.plan.time_chunks`), the same host-drawn noise increments in the
+(:func:`~brainspec.lower.plan.time_chunks`), the same host-drawn noise increments in the
 same order (so a seed gives the same numbers), the same recorded rows (the state after each step
 past the transient). Deterministic runs agree with numpy to rounding.
 
@@ -32,8 +32,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from brainspec.backends.codegen import KernelSpec, kernel_source
-from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.kernel import KernelSpec, kernel_source
+from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = [
     "NAME", "SCAN_WRAPPER", "compile_kernel", "namespace", "render_source", "simulate", "x64",
@@ -103,7 +103,7 @@ def render_source(kernel: KernelSpec) -> str:
     Examples
     --------
     >>> from brainspec import Dynamics
-    >>> from brainspec.lower import lower
+    >>> from brainspec.lower.program import lower
     >>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
     >>> text = render_source(KernelSpec(lower(d), "Euler"))
     >>> "def step(u_x, t, dt):" in text, "lax.scan(body" in text

@@ -23,7 +23,7 @@ and stimuli. ``auto`` picks it (see :mod:`brainspec.backends.registry`).
 Examples
 --------
 >>> from brainspec import Dynamics, SimulationExperiment
->>> from brainspec.simulate import make_plan
+>>> from brainspec.engine.run import make_plan
 >>> d = Dynamics(state_variables={"x": {"equation": "-x", "initial_value": 1.0}})
 >>> exp = SimulationExperiment(dynamics=d)
 >>> exp.integration.step_size, exp.integration.duration = 0.1, 1.0
@@ -46,12 +46,12 @@ import numpy as np
 from llvmlite import binding as llvm
 
 from brainspec.backends import members as members_
-from brainspec.backends.codegen import KernelSpec
 from brainspec.backends.diskcache import MAGIC, backend_dir, read_sealed, write_sealed
 from brainspec.backends.llvm_source import BLOCK, LIBM, render_module
 from brainspec.backends.members import STATISTICS
 from brainspec.errors import SpecError
-from brainspec.integrators.plan import RunPlan
+from brainspec.lower.kernel import KernelSpec
+from brainspec.lower.plan import RunPlan
 
 __all__ = ["BLOCK", "ENTRY_POINTS", "NAME", "SERIAL_BELOW", "compile_kernel", "render_source",
            "simulate", "simulate_stats"]  # fmt: skip

@@ -1,6 +1,6 @@
 """The LLVM IR of the llvm backend: the generated kernel source compiled to drivers.
 
-:func:`render_module` turns the kernel source of :mod:`brainspec.backends.codegen` (the text
+:func:`render_module` turns the kernel source of :mod:`brainspec.lower.kernel` (the text
 every backend runs) into one LLVM module. The step is written out
 (:func:`~brainspec.backends.inline.inlined_statements`) and each of its statements, a small
 subset of Python (arithmetic, comparisons, calls of the backend namespace and of user
@@ -28,8 +28,8 @@ propagate nan, ``mod`` is the floored remainder, ``sign``/``heaviside`` give nan
 Examples
 --------
 >>> from brainspec import Dynamics
->>> from brainspec.lower import lower
->>> from brainspec.backends.codegen import KernelSpec
+>>> from brainspec.lower.program import lower
+>>> from brainspec.lower.kernel import KernelSpec
 >>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
 >>> text = str(render_module(KernelSpec(lower(d), "Euler")))
 >>> [f'define void @"{name}"' in text for name in DRIVERS]  # no network: not the last
@@ -44,10 +44,10 @@ import math
 
 from llvmlite import ir
 
-from brainspec.backends.codegen import KernelSpec, kernel_source
 from brainspec.backends.inline import inlined_statements
 from brainspec.backends.members import STATISTICS
 from brainspec.errors import SpecError, refuse_deep_nesting
+from brainspec.lower.kernel import KernelSpec, kernel_source
 
 __all__ = ["BLOCK", "DRIVERS", "LIBM", "render_module"]
 

@@ -20,7 +20,7 @@ A compiled backend provides, per kernel, drivers with one calling convention:
   ``SP`` (n, B) and weights ``SW`` (n_stimuli, N); ``out`` (rows, n_states, N, B). The coupling
   is computed from the history once per step and held over its stages.
 
-This module runs a :class:`~brainspec.integrators.plan.RunPlan` through them chunk by chunk
+This module runs a :class:`~brainspec.lower.plan.RunPlan` through them chunk by chunk
 (:func:`simulate_members`, :func:`member_statistics`, :func:`simulate_network`) and splits
 blocks over threads (:func:`run_blocks`).
 
@@ -39,7 +39,7 @@ import threading
 
 import numpy as np
 
-from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = [
     "STATISTICS",

@@ -1,6 +1,6 @@
 """The numba backend: the generated kernel compiled to vectorised loops over members.
 
-The kernel source of :mod:`brainspec.backends.codegen` (the same text the numpy backend runs) is
+The kernel source of :mod:`brainspec.lower.kernel` (the same text the numpy backend runs) is
 put into a module (written by :mod:`brainspec.backends.numba_source`, see :func:`render_source`)
 whose functions are compiled with ``numba.njit``,
 together with drivers specialised to the model (``integrate`` writes the recorded rows,
@@ -18,9 +18,9 @@ Loop layout
     state in scalars. Networks step every node at every step in ``integrate_network``
     (``prange`` over batch members).
 Time chunks and noise
-    The run goes chunk by chunk (:func:`~brainspec.integrators.plan.time_chunks`); the state is
+    The run goes chunk by chunk (:func:`~brainspec.lower.plan.time_chunks`); the state is
     carried between chunks in an array and the noise of each chunk is drawn on the host with
-    :func:`~brainspec.integrators.plan.noise_increments`, so a seed gives the numpy backend's
+    :func:`~brainspec.lower.plan.noise_increments`, so a seed gives the numpy backend's
     numbers.
 Caching
     Compiled modules are kept in memory by ``kernel.key``. On disk, the module text is written
@@ -34,7 +34,7 @@ Caching
 Examples
 --------
 >>> from brainspec import Dynamics, SimulationExperiment
->>> from brainspec.simulate import make_plan
+>>> from brainspec.engine.run import make_plan
 >>> d = Dynamics(state_variables={"x": {"equation": "-x", "initial_value": 1.0}})
 >>> exp = SimulationExperiment(dynamics=d)
 >>> exp.integration.step_size, exp.integration.duration = 0.1, 1.0
@@ -58,11 +58,11 @@ from numba.core import types
 from numba.extending import intrinsic
 
 from brainspec.backends import members as members_
-from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec
 from brainspec.backends.diskcache import backend_dir, write_once
 from brainspec.backends.numba_cache import check_module, checked_jit
 from brainspec.backends.numba_source import BLOCK, STATISTICS, render_source
-from brainspec.integrators.plan import RunPlan
+from brainspec.lower.kernel import NAMESPACE_NAMES, KernelSpec
+from brainspec.lower.plan import RunPlan
 
 __all__ = [
     "BLOCK",

@@ -1,8 +1,8 @@
 """The source of the generated numba module: the kernel functions and the drivers.
 
-:func:`render_source` writes, for one :class:`~brainspec.backends.codegen.KernelSpec`, the
+:func:`render_source` writes, for one :class:`~brainspec.lower.kernel.KernelSpec`, the
 module that :mod:`brainspec.backends.numba` imports and numba compiles: the kernel functions of
-:mod:`brainspec.backends.codegen`, ``integrate_serial`` (one member, scalars),
+:mod:`brainspec.lower.kernel`, ``integrate_serial`` (one member, scalars),
 ``integrate`` and ``integrate_stats`` (members innermost in blocks of :data:`BLOCK`, on threads,
 with the step written out in the loop over a block's members and calling the branch-free
 :func:`~brainspec.backends.numba.vexp`; see :func:`~brainspec.backends.inline.inlined_call`) and, for networks,
@@ -12,7 +12,7 @@ which this module does not import.
 Examples
 --------
 >>> from brainspec import Dynamics
->>> from brainspec.lower import lower
+>>> from brainspec.lower.program import lower
 >>> text = render_source(KernelSpec(lower(Dynamics(state_variables={"x": {"equation": "-x"}})),
 ...                                 "Euler"))
 >>> "def integrate_serial(X, P, C, W, dt, start, count, n_transient, out):" in text
@@ -27,9 +27,9 @@ from pathlib import Path
 
 import numba
 
-from brainspec.backends.codegen import NAMESPACE_NAMES, KernelSpec, kernel_source
 from brainspec.backends.inline import inlined_call
 from brainspec.backends.members import STATISTICS
+from brainspec.lower.kernel import NAMESPACE_NAMES, KernelSpec, kernel_source
 
 __all__ = ["BLOCK", "STATISTICS", "render_source"]
 
@@ -393,7 +393,7 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
     Examples
     --------
     >>> from brainspec import Dynamics
-    >>> from brainspec.lower import lower
+    >>> from brainspec.lower.program import lower
     >>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
     >>> text = render_source(KernelSpec(lower(d), "Euler"))
     >>> "def integrate(X, P, C, W, dt, start, count, n_transient, out):" in text

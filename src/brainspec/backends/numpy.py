@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from brainspec.backends.codegen import kernel_source
-from brainspec.integrators.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.kernel import kernel_source
+from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = ["NAME", "compile_kernel", "namespace", "render_source", "scalar_namespace", "simulate"]
 

@@ -147,7 +147,7 @@ def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) 
 def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkResult:
     """The members at ``index`` (ascending), all with the experiment's step, as one batch."""
     from brainspec.backends.registry import get_backend
-    from brainspec.simulate import plan_of
+    from brainspec.engine.run import plan_of
 
     plan = plan_of(
         experiment,
@@ -165,7 +165,7 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
     engine = get_backend(backend, plan=plan, adaptive=adaptive)  # a SpecError stops the sweep
     # an error of the run is raised: the chunk is lost (run_exploration records it so)
     if adaptive:
-        from brainspec.integrators.adaptive import solve_members
+        from brainspec.engine.adaptive import solve_members
 
         trace, solver_failures = solve_members(plan, engine, integ.rel_tol, integ.abs_tol)
         sink(0, trace)
@@ -208,7 +208,7 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
-    from brainspec.lower_network import lower_coupling
+    from brainspec.lower.network import lower_coupling
     from brainspec.symbolic.modes import per_mode
 
     integ, net, d = experiment.integration, experiment.network, experiment.dynamics
@@ -255,10 +255,10 @@ def run_exploration(
     memory_budget: int = DEFAULT_MEMORY_BUDGET,
 ):
     """Run exploration ``name`` of ``experiment``; returns an ExplorationResult."""
+    from brainspec.engine.run import noise_seed, plan_of
     from brainspec.explore.reduce import check_kept
     from brainspec.explore.store import ChunkStore
     from brainspec.results import ExplorationResult
-    from brainspec.simulate import noise_seed, plan_of
 
     exploration = _exploration(experiment, name)
     members = members_of(experiment, exploration)

@@ -122,7 +122,7 @@ def _check_size(exploration) -> None:
 
 def members_of(experiment, exploration) -> Members:
     """Resolve an exploration's axes against the experiment and enumerate its members."""
-    from brainspec.simulate import sweepable_parameters
+    from brainspec.engine.run import sweepable_parameters
 
     d = experiment.dynamics
     params, states = sweepable_parameters(experiment), list(d.state_variables)

@@ -21,7 +21,7 @@ The expressions are written for brainspec's equation grammar (pre | post):
 Notes
 -----
 - **Kuramoto and** ``N``: ``N`` is a reserved name of post-expressions, the number of nodes
-  of the network, filled in by the engine (:data:`brainspec.lower_network.NODES`); it is not
+  of the network, filled in by the engine (:data:`brainspec.lower.network.NODES`); it is not
   a coupling parameter, so it follows the network. A coupling that declares its own
   parameter ``N`` overrides it. TVB documents ``a / N``, but TVB 2.x's ``Kuramoto.post``
   divides by ``gx.shape[0]``, which in its sparse coupling is the number of coupling

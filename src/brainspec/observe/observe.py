@@ -121,8 +121,8 @@ def evaluate_expression(
     """
     import sympy
 
-    from brainspec.backends.codegen import KernelPrinter
     from brainspec.backends.numpy import namespace
+    from brainspec.lower.kernel import KernelPrinter
     from brainspec.symbolic.parse import parse_expression
 
     states = list(states)
@@ -214,7 +214,7 @@ def observe(experiment, trace: np.ndarray, times: np.ndarray, dt: float, *, stat
         raise SpecError(f"observe needs a (time, state, node[, batch]) trace, not {trace.shape}")
     times = np.asarray(times, dtype=float)
     if states is None:
-        from brainspec.lower import program_of
+        from brainspec.lower.program import program_of
 
         states = program_of(experiment).states
     states = list(states)

@@ -46,8 +46,8 @@ def render(spec, format: str = "yaml") -> str:
 def kernel_text(spec, backend: str) -> str:
     """The generated source a backend runs for an experiment (or a model in a default experiment)."""
     from brainspec.backends.registry import get_backend
+    from brainspec.engine.run import make_plan
     from brainspec.schema import Dynamics, SimulationExperiment
-    from brainspec.simulate import make_plan
 
     experiment = SimulationExperiment(dynamics=spec) if isinstance(spec, Dynamics) else spec
     module = get_backend(backend)

@@ -256,7 +256,7 @@ def name_problem(name: str) -> tuple[str, str] | None:
     ``None``. A name is an identifier (Python's rules, Unicode letters included), not a Python
     keyword or soft keyword (``lambda``, ``match``...), and not ``t`` (time). Builtins such as
     ``max`` or ``range`` are fine, as is any shape the generated code uses for its own names:
-    generated code mangles every user name (see :func:`brainspec.backends.codegen.code_name`).
+    generated code mangles every user name (see :func:`brainspec.lower.kernel.code_name`).
 
     Examples
     --------

@@ -6,7 +6,7 @@ Delays do not matter at an equilibrium (every node's history is its present stat
 .. math:: u_i = \\mathrm{post}\\Big(\\sum_j w_{ij}\\, \\mathrm{pre}(x_i, x_j)\\Big),
 
 with the experiment's pre- and post-expressions (any state of either side, see
-:func:`brainspec.lower_network.lower_coupling`). The Jacobian ``du_i / dx_k`` is assembled
+:func:`brainspec.lower.network.lower_coupling`). The Jacobian ``du_i / dx_k`` is assembled
 exactly from the symbolic derivatives of ``pre`` (in each argument) and ``post`` (in ``gx``).
 
 Examples
@@ -96,9 +96,9 @@ class NetworkCoupling:
 
 def network_coupling(experiment, program=None) -> NetworkCoupling | None:
     """The :class:`NetworkCoupling` of ``experiment`` (``None`` without a coupling)."""
-    from brainspec.lower import program_of
-    from brainspec.lower_network import NODES, lower_coupling
-    from brainspec.simulate import network_arrays
+    from brainspec.engine.run import network_arrays
+    from brainspec.lower.network import NODES, lower_coupling
+    from brainspec.lower.program import program_of
 
     program = program or program_of(experiment)
     cp = lower_coupling(experiment, program)

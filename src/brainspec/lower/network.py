@@ -4,7 +4,7 @@ A :class:`CouplingProgram` holds the coupling's pre- and post-expressions as sym
 variables each coupling term reads (on the receiving side ``i`` and, delayed, on the sending side
 ``j``) and which coupling input of the model each term feeds. A :class:`StimulusTerm` is a
 function of time added to one coupling input. Both are structure only; weights, delays and
-parameter values are runtime data (see :mod:`brainspec.integrators.plan`).
+parameter values are runtime data (see :mod:`brainspec.lower.plan`).
 
 Examples
 --------
@@ -27,7 +27,7 @@ from functools import cached_property
 import sympy
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.lower import program_of, structure_key
+from brainspec.lower.program import program_of, structure_key
 from brainspec.symbolic.model import TIME, name_problem
 from brainspec.symbolic.modes import element
 from brainspec.symbolic.parse import free_names, parse_expression

@@ -1,7 +1,7 @@
 """Running an experiment: specification -> program -> plan -> backend -> labelled result.
 
 :func:`make_plan` turns a :class:`~brainspec.schema.SimulationExperiment` into a
-:class:`~brainspec.integrators.plan.RunPlan` (arrays only); :func:`run_experiment` picks a backend,
+:class:`~brainspec.lower.plan.RunPlan` (arrays only); :func:`run_experiment` picks a backend,
 integrates, checks the result is finite and wraps it in a :class:`~brainspec.results.ExperimentResult`.
 
 Semantics (pinned by the reference implementation): the first recorded row is the state after the
@@ -30,12 +30,12 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from brainspec.backends.codegen import KernelSpec
 from brainspec.budget import check_memory, dimensions
 from brainspec.errors import SimulationError, SpecError, did_you_mean
-from brainspec.integrators.plan import NetworkArrays, RunPlan, check_trace
-from brainspec.lower import Program, program_of
-from brainspec.lower_network import lower_coupling, lower_stimuli
+from brainspec.lower.kernel import KernelSpec
+from brainspec.lower.network import lower_coupling, lower_stimuli
+from brainspec.lower.plan import NetworkArrays, RunPlan, check_trace
+from brainspec.lower.program import Program, program_of
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
 
 __all__ = [
@@ -185,9 +185,9 @@ def make_plan(
 
 def plan_of(experiment, **options) -> RunPlan:
     """:func:`make_plan`, or for an adaptive method its arrays and sampling grid
-    (:func:`~brainspec.integrators.adaptive.adaptive_plan`); the same ``options``."""
+    (:func:`~brainspec.engine.adaptive.adaptive_plan`); the same ``options``."""
     if experiment.integration.is_adaptive:
-        from brainspec.integrators.adaptive import adaptive_plan
+        from brainspec.engine.adaptive import adaptive_plan
 
         return adaptive_plan(experiment, **options)
     return make_plan(experiment, **options)
@@ -305,8 +305,8 @@ def _derived_parameters(prog: Program, params: np.ndarray) -> None:
         return
     import sympy
 
-    from brainspec.backends.codegen import KernelPrinter
     from brainspec.backends.numpy import namespace
+    from brainspec.lower.kernel import KernelPrinter
 
     scope = namespace()
     printer = KernelPrinter()
@@ -418,7 +418,7 @@ def run_experiment(
 
     experiment.complete()
     if experiment.integration.is_adaptive:
-        from brainspec.integrators.adaptive import simulate_adaptive
+        from brainspec.engine.adaptive import simulate_adaptive
 
         engine = get_backend(backend, adaptive=experiment.integration.method.lower())
         trace, plan = simulate_adaptive(experiment, engine)

@@ -1,6 +1,6 @@
 """The run plan: everything a backend needs to integrate, as arrays (no specification objects).
 
-A :class:`RunPlan` is built from an experiment by :func:`brainspec.simulate.make_plan`. Layout
+A :class:`RunPlan` is built from an experiment by :func:`brainspec.engine.run.make_plan`. Layout
 conventions shared by every backend:
 
 - ``x0``: ``(n_states, n_nodes, n_batch)`` initial state;
@@ -28,8 +28,8 @@ from typing import Any
 
 import numpy as np
 
-from brainspec.backends.codegen import KernelSpec
 from brainspec.budget import array_bytes, check_memory, dimensions
+from brainspec.lower.kernel import KernelSpec
 
 __all__ = [
     "CHUNK_ELEMENTS",

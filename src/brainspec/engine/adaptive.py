@@ -16,7 +16,7 @@ tsit5      not available (SpecError)           ``diffrax.Tsit5`` + ``PIDControll
 lsoda      ``solve_ivp(method="LSODA")``       not available (SpecError)
 =========  ==================================  ==========================================
 
-Both paths evaluate the generated ``dfun`` of :mod:`brainspec.backends.codegen`. LSODA gets the
+Both paths evaluate the generated ``dfun`` of :mod:`brainspec.lower.kernel`. LSODA gets the
 exact Jacobian, printed from the symbolic right-hand sides and passed in LSODA's banded form: the
 flat state is laid out member by member, so the Jacobian is block diagonal with one
 ``n_states x n_states`` block per node and batch member (nodes are uncoupled here, coupling
@@ -51,9 +51,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from brainspec.backends.codegen import KernelPrinter, KernelSpec, argument_names
 from brainspec.errors import SimulationError, SpecError
-from brainspec.integrators.plan import RunPlan, check_trace
+from brainspec.lower.kernel import KernelPrinter, KernelSpec, argument_names
+from brainspec.lower.plan import RunPlan, check_trace
 
 __all__ = [
     "BACKEND_METHODS",
@@ -72,7 +72,7 @@ _SCIPY_METHODS = {"dopri5": "RK45", "lsoda": "LSODA"}
 
 
 def adaptive_plan(experiment, **options) -> RunPlan:
-    """The arrays of an adaptive run, as :func:`~brainspec.simulate.make_plan` builds them
+    """The arrays of an adaptive run, as :func:`~brainspec.engine.run.make_plan` builds them
     (``options``: its ``initial_states``, ``parameter_values`` and ``batch``).
 
     The plan's kernel carries the adaptive method's name (for labelling results); it is not a
@@ -87,7 +87,7 @@ def adaptive_plan(experiment, **options) -> RunPlan:
     >>> plan.kernel.method, plan.times().tolist()
     ('lsoda', [1.0, 2.0, 3.0])
     """
-    from brainspec.simulate import make_plan
+    from brainspec.engine.run import make_plan
 
     integ = experiment.integration
     method = integ.method.lower()
@@ -258,7 +258,7 @@ def jacobian_source(program) -> str | None:
     Examples
     --------
     >>> from brainspec import Dynamics
-    >>> from brainspec.lower import lower
+    >>> from brainspec.lower.program import lower
     >>> d = Dynamics(state_variables={"x": {"equation": "-abs(x)*x + heaviside(x, 0.5)"}})
     >>> print(jacobian_source(lower(d)))
     def jac(u_x, t):

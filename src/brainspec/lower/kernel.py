@@ -23,7 +23,7 @@ stochastic forms are Euler-Maruyama and stochastic Heun (additive), or Heun's St
 Examples
 --------
 >>> from brainspec import Dynamics
->>> from brainspec.lower import lower
+>>> from brainspec.lower.program import lower
 >>> d = Dynamics(state_variables={"x": {"equation": "-a*x"}}, parameters={"a": {"value": 1.0}})
 >>> print(kernel_source(KernelSpec(lower(d), "Euler")))  # doctest: +NORMALIZE_WHITESPACE
 # brainspec kernel: method Euler, noise none
@@ -54,8 +54,8 @@ from sympy.core.function import AppliedUndef
 from sympy.printing.str import StrPrinter
 
 from brainspec.errors import SpecError, refuse_deep_nesting
-from brainspec.lower import Program, Temporary, structure_key
-from brainspec.lower_network import GX, NODES, CouplingProgram, StimulusTerm
+from brainspec.lower.network import GX, NODES, CouplingProgram, StimulusTerm
+from brainspec.lower.program import Program, Temporary, structure_key
 from brainspec.symbolic.model import SOFT_KEYWORDS, TIME
 
 __all__ = [
