@@ -1,9 +1,10 @@
-"""The ground floors import only downward (see docs/architecture.md).
+"""brainspec's parts import only downward (see docs/architecture.md).
 
-Every ``import`` of brainspec counts, at the top of a module, inside a function or under
-``TYPE_CHECKING``: the schema is plain data, the symbolic layer reads it, the lowering turns it
-into programs. What they do beyond that (run, analyse, plot, render, load) is wired by the facade,
-:mod:`brainspec.api`.
+Every ``import`` of brainspec counts: at the top of a module, inside a function or under
+``TYPE_CHECKING``. A part is a package (``brainspec.schema``) or a top-level module
+(``brainspec.runner``); :data:`ORDER` lists them from the ground floor up, and each may import
+only the parts before it. What the schema's classes and the results do beyond data (run,
+analyse, plot, render, load) is wired by the facade, :mod:`brainspec.api`, near the top.
 """
 
 from __future__ import annotations
@@ -17,53 +18,65 @@ import brainspec
 
 SOURCE = Path(brainspec.__file__).parent
 
-#: the modules below everything: errors, the memory budget, the version, the method tables
-FOUNDATION = {"brainspec._version", "brainspec.errors", "brainspec.budget"}
-TABLEAUX = "brainspec.integrators.tableaux"
+#: the parts of brainspec, from the ground floor up (docs/architecture.md draws the same picture)
+ORDER = [
+    "errors", "_version", "budget",  # leaves
+    "integrators",  # the method tableaux
+    "schema",  # plain, validated data
+    "symbolic", "io",  # equations parsed; YAML read and written
+    "lower",  # programs, kernels, run plans
+    "results",  # labelled results and their files
+    "network", "models",  # connectomes and couplings; the model database
+    "backends",  # numpy, numba, llvm, jax
+    "engine",  # one integration: plan, backend, trace
+    "observe", "render", "explore", "analysis",  # what is computed from runs and models
+    "runner",  # a whole experiment
+    "plot",  # figures
+    "api",  # the facade
+    "cli", "__init__",  # entry points
+]  # fmt: skip
 
-#: each layer: its modules (a package or a module) and what they may import besides themselves
-LAYERS = {
-    "brainspec.schema": FOUNDATION | {TABLEAUX},
-    "brainspec.symbolic": FOUNDATION | {"brainspec.schema"},
-    "brainspec.lower": FOUNDATION | {"brainspec.schema", "brainspec.symbolic", TABLEAUX},
-    "brainspec.integrators": {"brainspec.errors"},
-}
+
+def part_of(path: Path) -> str:
+    """``schema`` for ``schema/base.py``, ``runner`` for ``runner.py``."""
+    return path.relative_to(SOURCE).with_suffix("").parts[0]
 
 
-def modules_of(layer: str) -> list[Path]:
-    relative = Path(*layer.split(".")[1:])
-    package = SOURCE / relative
-    return sorted(package.rglob("*.py")) if package.is_dir() else [package.with_suffix(".py")]
-
-
-def imported(path: Path) -> set[str]:
-    """Every brainspec module ``path`` imports, wherever the import is."""
-    names: set[str] = set()
+def imported_parts(path: Path) -> dict[str, int]:
+    """The parts of brainspec that ``path`` imports, each with the line of its first import."""
+    found: dict[str, int] = {}
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
-            names |= {alias.name for alias in node.names}
+            names = [alias.name for alias in node.names]
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module)
-    return {name for name in names if name == "brainspec" or name.startswith("brainspec.")}
+            names = [node.module]
+        else:
+            continue
+        for name in names:
+            if name.startswith("brainspec."):
+                found.setdefault(name.split(".")[1], node.lineno)
+    return found
 
 
-def within(name: str, allowed: set[str]) -> bool:
-    return any(name == a or name.startswith(f"{a}.") for a in allowed)
+def test_every_part_is_in_the_order():
+    parts = {part_of(path) for path in SOURCE.rglob("*.py")}
+    assert parts == set(ORDER)
 
 
-@pytest.mark.parametrize("layer", LAYERS)
-def test_a_layer_imports_only_downward(layer):
-    allowed = LAYERS[layer] | {layer}
-    upward = {
-        f"{path.relative_to(SOURCE)}: {name}"
-        for path in modules_of(layer)
-        for name in imported(path)
-        if not within(name, allowed)
-    }
-    assert not upward, "imports above the layer:\n" + "\n".join(sorted(upward))
+@pytest.mark.parametrize("part", ORDER)
+def test_a_part_imports_only_parts_below_it(part):
+    below = set(ORDER[: ORDER.index(part)]) | {part}
+    upward = [
+        f"{path.relative_to(SOURCE)}:{line} imports brainspec.{name}"
+        for path in sorted(SOURCE.rglob("*.py"))
+        if part_of(path) == part
+        for name, line in imported_parts(path).items()
+        if name not in below
+    ]
+    assert not upward, "\n".join(upward)
 
 
-def test_the_schema_still_does_everything_through_the_facade():
+def test_the_specification_and_result_classes_act_through_the_facade():
     from brainspec.schema.base import BEHAVIOUR
 
     methods = {
@@ -73,6 +86,9 @@ def test_the_schema_still_does_everything_through_the_facade():
         "SimulationExperiment": ["run", "render", "from_yaml"],
         "Network": ["from_matrices", "list_db", "from_db"],
         "Coupling": ["list_db", "from_db"],
+        "IntegrationResult": ["plot"],
+        "ExplorationResult": ["plot"],
+        "ContinuationResult": ["plot"],
     }  # fmt: skip
     expected = {f"{cls}.{name}" for cls, names in methods.items() for name in names}
     assert set(BEHAVIOUR) == expected

@@ -1,8 +1,9 @@
 """The facade: what ``Dynamics``, ``SimulationExperiment``, ``Network`` and ``Coupling`` do
-beyond holding data.
+beyond holding data, and how results plot themselves.
 
 The schema (:mod:`brainspec.schema`) is the ground floor: plain, validated data that imports
-nothing above itself. Its convenience methods (``Dynamics.fixed_points``,
+nothing above itself; results (:mod:`brainspec.results`, the continuation's result) sit below
+the plots. Their convenience methods (``Dynamics.fixed_points``,
 ``SimulationExperiment.run``, ``Network.from_db`` ...) keep their signatures and docstrings there
 and call the implementation registered here under ``"Class.method"``
 (:func:`brainspec.schema.base.behaviour`). This module is the one place allowed to import
@@ -109,10 +110,31 @@ def _plot(dynamics, *variables: str, kind: str = "timeseries", **options):
     return plot_dynamics(dynamics, *variables, kind=kind, **options)
 
 
+@_provides("IntegrationResult.plot")
+def _plot_integration(result, **options):
+    from brainspec.plot.timeseries import plot_integration
+
+    return plot_integration(result, **options)
+
+
+@_provides("ExplorationResult.plot")
+def _plot_exploration(result, overlay: bool = False, **options):
+    from brainspec.plot.exploration import plot_exploration
+
+    return plot_exploration(result, overlay=overlay, **options)
+
+
+@_provides("ContinuationResult.plot")
+def _plot_continuation(result, variable=None, ax=None, **options):
+    from brainspec.plot.continuation import plot_result
+
+    return plot_result(result, variable, ax=ax, **options)
+
+
 # -- running ------------------------------------------------------------------------------------
 @_provides("SimulationExperiment.run")
 def _run(experiment, backend: str = "auto", **options):
-    from brainspec.engine.run import run_experiment
+    from brainspec.runner import run_experiment
 
     return run_experiment(experiment, backend, **options)
 

@@ -30,6 +30,7 @@ import xarray as xr
 from brainspec._version import __version__
 from brainspec.budget import check_memory
 from brainspec.errors import SpecError
+from brainspec.schema.base import behaviour
 from brainspec.symbolic.modes import element
 
 __all__ = [
@@ -117,10 +118,9 @@ class IntegrationResult:
         return json.loads(self.data.attrs.get("units", "{}"))
 
     def plot(self, **kwargs):
-        """One panel per variable against time, labelled with names and units; returns the Figure."""
-        from brainspec.plot.timeseries import plot_integration
-
-        return plot_integration(self, **kwargs)
+        """One panel per variable against time, labelled with names and units; returns the Figure
+        (:func:`brainspec.plot.timeseries.plot_integration`)."""
+        return behaviour("IntegrationResult.plot")(self, **kwargs)
 
 
 @dataclass
@@ -137,11 +137,9 @@ class ExplorationResult:
     failures: list[dict] = field(default_factory=list)
 
     @classmethod
-    def assemble(cls, experiment, exploration, members, data, failures) -> ExplorationResult:
-        """Label the members' kept data ``(n_members, rows, states, nodes)``."""
-        from brainspec.engine.run import plan_of
-
-        plan = plan_of(experiment, batch=1)
+    def assemble(cls, experiment, exploration, members, data, failures, plan) -> ExplorationResult:
+        """Label the members' kept data ``(n_members, rows, states, nodes)``; ``plan`` is the
+        :class:`~brainspec.lower.plan.RunPlan` of one member (its states and recorded times)."""
         data = data.reshape(*members.shape, *data.shape[1:])
         coords: dict[str, Any] = {}
         for dim, values in members.coords.items():  # pandas Indexes: see _time_coordinate
@@ -180,10 +178,9 @@ class ExplorationResult:
         return json.loads(self.data.attrs.get("units", "{}"))
 
     def plot(self, overlay: bool = False, **kwargs):
-        """Every member on shared axes (``overlay=True``), a grid, or a heatmap of a reduction."""
-        from brainspec.plot.exploration import plot_exploration
-
-        return plot_exploration(self, overlay=overlay, **kwargs)
+        """Every member on shared axes (``overlay=True``), a grid, or a heatmap of a reduction
+        (:func:`brainspec.plot.exploration.plot_exploration`)."""
+        return behaviour("ExplorationResult.plot")(self, overlay=overlay, **kwargs)
 
 
 @dataclass

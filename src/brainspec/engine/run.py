@@ -1,8 +1,9 @@
-"""Running an experiment: specification -> program -> plan -> backend -> labelled result.
+"""Running one integration: specification -> program -> plan -> backend -> trace.
 
 :func:`make_plan` turns a :class:`~brainspec.schema.SimulationExperiment` into a
-:class:`~brainspec.lower.plan.RunPlan` (arrays only); :func:`run_experiment` picks a backend,
-integrates, checks the result is finite and wraps it in a :class:`~brainspec.results.ExperimentResult`.
+:class:`~brainspec.lower.plan.RunPlan` (arrays only); :func:`run_integration` picks a backend,
+integrates and checks the trace is finite. The whole experiment (observations, explorations,
+continuations, the labelled result) is :func:`brainspec.runner.run_experiment`.
 
 Semantics (pinned by the reference implementation): the first recorded row is the state after the
 first step, so times run ``dt, 2 dt, ..., duration``; ``transient_time`` is integrated and its
@@ -44,7 +45,7 @@ __all__ = [
     "network_arrays",
     "noise_seed",
     "plan_of",
-    "run_experiment",
+    "run_integration",
     "steps_of",
     "sweepable_parameters",
 ]
@@ -399,22 +400,25 @@ def _progress_bar(plan: RunPlan, progress: bool | None):
         yield bar
 
 
-def run_experiment(
-    experiment,
-    backend: str = "auto",
-    *,
-    keep_nonfinite: bool = False,
-    client=None,
-    store=None,
-    progress: bool | None = None,
-):
-    """Run the main integration of ``experiment``, then each exploration; an ExperimentResult.
+def run_integration(
+    experiment, backend: str = "auto", *, keep_nonfinite: bool = False, progress=None
+) -> tuple[np.ndarray, RunPlan, str]:
+    """Integrate ``experiment`` once on ``backend`` (fixed-step or adaptive): ``(trace, plan,
+    the name of the backend that ran)``. The trace is checked finite (a
+    :class:`~brainspec.SimulationError` names the first variable, node and time that diverged)
+    unless ``keep_nonfinite``.
 
-    ``client`` (a ``dask.distributed.Client``) runs the explorations' chunks on a cluster;
-    ``store`` (a Zarr path) streams them to disk and resumes an interrupted sweep.
+    Examples
+    --------
+    >>> from brainspec import Dynamics, SimulationExperiment
+    >>> exp = SimulationExperiment(dynamics=Dynamics(
+    ...     state_variables={"x": {"equation": "-x", "initial_value": 1.0}}))
+    >>> exp.integration.step_size, exp.integration.duration = 0.1, 1.0
+    >>> trace, plan, name = run_integration(exp, "numpy")
+    >>> trace.shape, name
+    ((10, 1, 1, 1), 'numpy')
     """
     from brainspec.backends.registry import get_backend
-    from brainspec.results import ExperimentResult, IntegrationResult
 
     experiment.complete()
     if experiment.integration.is_adaptive:
@@ -430,35 +434,7 @@ def run_experiment(
         with _progress_bar(plan, progress) as plan.progress:
             trace = engine.simulate(plan)
         plan.progress = None
-    labels = [n.label or str(n.id) for n in experiment.network.nodes]
     if not keep_nonfinite:
+        labels = [n.label or str(n.id) for n in experiment.network.nodes]
         check_finite(trace, plan, plan.kernel.program.states, labels)
-    integration = IntegrationResult.from_trace(experiment, plan, trace, backend=engine.NAME)
-    observations = {}
-    if experiment.observations:
-        from brainspec.observe import observe
-
-        states = plan.kernel.program.states
-        observations = observe(experiment, trace, plan.times(), plan.dt, states=states)
-    explorations = {}
-    if experiment.explorations:
-        from brainspec.explore.execute import run_exploration
-
-        for name in experiment.explorations:
-            log.info("running exploration %s", name)
-            explorations[name] = run_exploration(
-                experiment, name, backend=backend, client=client, store=store, progress=progress
-            )
-    continuations = {}
-    if experiment.continuations:
-        from brainspec.analysis.continuation import run_continuation
-
-        for name in experiment.continuations:
-            continuations[name] = run_continuation(experiment, name)
-    return ExperimentResult(
-        experiment=experiment,
-        integration=integration,
-        explorations=explorations,
-        observations=observations,
-        continuations=continuations,
-    )
+    return trace, plan, engine.NAME

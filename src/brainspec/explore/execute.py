@@ -293,7 +293,7 @@ def run_exploration(
         again = "run again with the same store" if sink else "run again (with a store"
         log.warning("exploration %s: %d members were lost (see the failures); %s%s", name,
                     lost, again, " to compute only them" if sink else ", to rerun only them)")  # fmt: skip
-    return ExplorationResult.assemble(experiment, exploration, members, data, failures)
+    return ExplorationResult.assemble(experiment, exploration, members, data, failures, plan)
 
 
 def _one_backend(experiment, plan, n_members: int, backend: str) -> str:

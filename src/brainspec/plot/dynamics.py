@@ -14,7 +14,7 @@ alone), and every batch of trajectories is one batched run of the simulator.
 ``"phaseplane"``   field, nullclines, fixed points by stability and sample trajectories
                    (:func:`brainspec.plot.phase.plot_phaseplane`)
 ``"bifurcation"``  continuation of equilibria (and cycles) in ``parameter=``
-                   (:func:`brainspec.analysis.continuation.plotting.bifurcation_diagram`)
+                   (:func:`brainspec.plot.continuation.bifurcation_diagram`)
 =================  ==========================================================================
 
 Examples
@@ -74,7 +74,7 @@ def plot_dynamics(dynamics, *variables: str, kind: str = "timeseries", **options
             hint="choose one of " + ", ".join(KINDS),
         )
     if key == "bifurcation":
-        from brainspec.analysis.continuation.plotting import bifurcation_diagram
+        from brainspec.plot.continuation import bifurcation_diagram
 
         return bifurcation_diagram(dynamics, *variables, **options)
     if key == "timeseries":

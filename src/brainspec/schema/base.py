@@ -31,8 +31,8 @@ from brainspec.errors import SpecError
 __all__ = ["BEHAVIOUR", "SpecModel", "behaviour", "spec_error_from_validation"]
 
 #: what the specification classes do beyond holding data (parse, run, analyse, plot, render,
-#: load), by ``"Class.method"``: registered by :mod:`brainspec.api`, the facade, so that the
-#: schema imports nothing above itself
+#: load) and how results plot, by ``"Class.method"``: registered by :mod:`brainspec.api`, the
+#: facade, so that the schema and the results import nothing above themselves
 BEHAVIOUR: dict[str, Any] = {}
 
 

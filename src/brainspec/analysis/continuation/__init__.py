@@ -16,7 +16,7 @@ The methods, module by module:
 - :mod:`~.cycles`: periodic orbits by orthogonal collocation, Floquet multipliers, folds of
   cycles, period doubling, tori;
 - :mod:`~.codim2`: fold and Hopf curves in two parameters (cusp, Bogdanov–Takens);
-- :mod:`~.result`, :mod:`~.plotting`: the result and the bifurcation diagram.
+- :mod:`~.result`: the result (its bifurcation diagram is :mod:`brainspec.plot.continuation`).
 
 Examples
 --------

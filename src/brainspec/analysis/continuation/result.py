@@ -33,6 +33,7 @@ import numpy as np
 import xarray as xr
 
 from brainspec.analysis.stability import classify
+from brainspec.schema.base import behaviour
 
 __all__ = ["LABELS", "ContinuationResult", "SpecialPoint"]
 
@@ -259,11 +260,9 @@ class ContinuationResult:
         and minimum, special points marked and labelled. ``variable`` may be the second free
         parameter: the codimension-2 curves in the parameter plane. Options: ``node`` (for a
         network, default 0), ``labels`` (default True), ``colors`` (equilibria, cycles),
-        ``title``, ``lw``. See :func:`brainspec.analysis.continuation.plotting.plot_result`.
+        ``title``, ``lw``. See :func:`brainspec.plot.continuation.plot_result`.
         """
-        from brainspec.analysis.continuation.plotting import plot_result
-
-        return plot_result(self, variable, ax=ax, **options)
+        return behaviour("ContinuationResult.plot")(self, variable, ax=ax, **options)
 
     def __repr__(self) -> str:
         kinds = [sp.kind for sp in self.special_points]

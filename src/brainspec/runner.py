@@ -1,0 +1,78 @@
+"""Running a whole experiment: its integration, then its observations, explorations and
+continuations, gathered in one :class:`~brainspec.results.ExperimentResult`.
+
+This is what ``SimulationExperiment.run`` does. It sits above the layers it composes (the engine,
+:mod:`brainspec.observe`, :mod:`brainspec.explore`, :mod:`brainspec.analysis.continuation`,
+:mod:`brainspec.results`), none of which imports it.
+
+Examples
+--------
+>>> from brainspec import Dynamics, SimulationExperiment
+>>> exp = SimulationExperiment(dynamics=Dynamics(
+...     state_variables={"x": {"equation": "-x", "initial_value": 1.0}}))
+>>> exp.integration.step_size, exp.integration.duration = 0.1, 1.0
+>>> result = run_experiment(exp, "numpy")
+>>> result.integration.data.shape, result.explorations
+((10, 1), {})
+"""
+
+from __future__ import annotations
+
+import logging
+
+from brainspec.engine.run import run_integration
+from brainspec.results import ExperimentResult, IntegrationResult
+
+__all__ = ["run_experiment"]
+
+log = logging.getLogger(__name__)
+
+
+def run_experiment(
+    experiment,
+    backend: str = "auto",
+    *,
+    keep_nonfinite: bool = False,
+    client=None,
+    store=None,
+    progress: bool | None = None,
+) -> ExperimentResult:
+    """Run the main integration of ``experiment``, then each observation, exploration and
+    continuation.
+
+    ``client`` (a ``dask.distributed.Client``) runs the explorations' chunks on a cluster;
+    ``store`` (a Zarr path) streams them to disk and resumes an interrupted sweep.
+    """
+    trace, plan, name = run_integration(
+        experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress
+    )
+    integration = IntegrationResult.from_trace(experiment, plan, trace, backend=name)
+    observations = {}
+    if experiment.observations:
+        from brainspec.observe import observe
+
+        states = plan.kernel.program.states
+        observations = observe(experiment, trace, plan.times(), plan.dt, states=states)
+    explorations = {}
+    if experiment.explorations:
+        from brainspec.explore.execute import run_exploration
+
+        for exploration in experiment.explorations:
+            log.info("running exploration %s", exploration)
+            explorations[exploration] = run_exploration(
+                experiment, exploration, backend=backend, client=client, store=store,
+                progress=progress,
+            )  # fmt: skip
+    continuations = {}
+    if experiment.continuations:
+        from brainspec.analysis.continuation import run_continuation
+
+        for continuation in experiment.continuations:
+            continuations[continuation] = run_continuation(experiment, continuation)
+    return ExperimentResult(
+        experiment=experiment,
+        integration=integration,
+        explorations=explorations,
+        observations=observations,
+        continuations=continuations,
+    )
