@@ -27,6 +27,7 @@ import importlib
 import importlib.util
 
 from brainspec.errors import SpecError
+from brainspec.integrators.methods import method
 
 __all__ = ["BACKENDS", "SMALL_JOB", "SMALL_NUMBA_JOB", "available", "get_backend"]
 
@@ -46,15 +47,15 @@ def available() -> list[str]:
 
 def get_backend(name: str = "auto", *, plan=None, adaptive: str | None = None):
     """The backend module for ``name`` (``"auto"`` chooses by the size of ``plan``; for an
-    adaptive method, numpy's scipy solvers, or jax's diffrax for ``tsit5``)."""
+    adaptive method, the first installed of the backends that solve it: numpy's scipy solvers,
+    or jax's diffrax for ``tsit5``)."""
     key = (name or "auto").lower()
     if key == "auto":
         installed = available()
         work = 0 if plan is None else plan.n_steps * plan.x0.size
-        if adaptive == "tsit5" and "jax" in installed:
-            key = "jax"
-        elif adaptive:
-            key = "numpy"
+        if adaptive:
+            solvers = method(adaptive).solvers
+            key = next((b for b in solvers if b in installed), solvers[0])
         elif "llvm" in installed:
             key = "llvm" if work >= SMALL_JOB else "numpy"
         elif work < SMALL_NUMBA_JOB:

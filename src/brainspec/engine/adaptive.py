@@ -52,11 +52,12 @@ from collections.abc import Callable
 import numpy as np
 
 from brainspec.errors import SimulationError, SpecError
+from brainspec.integrators.methods import METHODS
+from brainspec.integrators.methods import method as integration_method
 from brainspec.lower.kernel import KernelPrinter, KernelSpec, argument_names
 from brainspec.lower.plan import RunPlan, check_trace
 
 __all__ = [
-    "BACKEND_METHODS",
     "adaptive_plan",
     "jacobian_source",
     "max_steps_for",
@@ -66,8 +67,8 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: the adaptive methods each backend offers
-BACKEND_METHODS = {"numpy": ("dopri5", "lsoda"), "jax": ("dopri5", "tsit5")}
+#: scipy's names of the methods the numpy backend solves (which backend solves which method:
+#: :data:`brainspec.integrators.methods.METHODS`)
 _SCIPY_METHODS = {"dopri5": "RK45", "lsoda": "LSODA"}
 
 
@@ -170,16 +171,16 @@ def solve_members(plan: RunPlan, engine, rtol: float, atol: float):
 
 def _check_method(name: str, method: str) -> None:
     """Refuse a backend without adaptive integrators, or a method the backend lacks."""
-    if name not in BACKEND_METHODS:
+    if not any(name in m.solvers for m in METHODS.values()):
         raise SpecError(
             f"the {name} backend has no adaptive integrator (method {method})",
             hint="run with backend='numpy' (scipy) or backend='jax' (diffrax)",
         )
-    if method not in BACKEND_METHODS[name]:
-        other = next(b for b, methods in BACKEND_METHODS.items() if method in methods)
+    solvers = integration_method(method).solvers
+    if name not in solvers:
         raise SpecError(
             f"method '{method}' is not available on the {name} backend",
-            hint=f"use method dopri5, or run with backend='{other}'",
+            hint=f"use method dopri5, or run with backend='{solvers[0]}'",
         )
 
 

@@ -16,11 +16,13 @@ brainspec.errors.SpecError: unknown render format 'html'
 
 from __future__ import annotations
 
+from brainspec.backends.registry import BACKENDS
 from brainspec.errors import SpecError
 
 __all__ = ["FORMATS", "render"]
 
-FORMATS = ("yaml", "markdown", "latex", "numpy", "numba", "jax", "llvm")
+#: the formats: the specification's own, and the generated code of each backend
+FORMATS = ("yaml", "markdown", "latex", *BACKENDS)
 
 
 def render(spec, format: str = "yaml") -> str:
@@ -38,7 +40,7 @@ def render(spec, format: str = "yaml") -> str:
         from brainspec.render.latex import equations_latex
 
         return equations_latex(spec)
-    if fmt in ("numpy", "numba", "jax", "llvm"):
+    if fmt in BACKENDS:
         return kernel_text(spec, fmt)
     raise SpecError(f"unknown render format '{format}'", hint="choose one of " + ", ".join(FORMATS))
 

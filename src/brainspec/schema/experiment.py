@@ -17,7 +17,8 @@ from typing import Annotated, Any
 
 from pydantic import Field, model_validator
 
-from brainspec.errors import SpecError, did_you_mean
+from brainspec.errors import SpecError
+from brainspec.integrators.methods import method
 from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.continuation import Continuation
 from brainspec.schema.dynamics import Dynamics, Equation
@@ -30,8 +31,6 @@ __all__ = ["Integration", "Noise", "SimulationExperiment"]
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 
-FIXED_STEP = ("Euler", "Heun", "RK4")
-ADAPTIVE = ("dopri5", "tsit5", "lsoda")
 _DERIVED_INTEGRATION_KEYS = ("number_of_stages", "intermediate_expressions", "update_expression")
 
 
@@ -116,18 +115,13 @@ class Integration(SpecModel):
 
     @model_validator(mode="after")
     def _check_method(self) -> Integration:
-        known = {m.lower(): m for m in FIXED_STEP + ADAPTIVE}
-        if self.method.lower() not in known:
-            raise SpecError(
-                f"unknown integration method '{self.method}'{did_you_mean(self.method, known.values())}",
-                hint="choose one of " + ", ".join(known.values()),
-            )
+        method(self.method)  # a SpecError naming the known methods
         return self
 
     @property
     def is_adaptive(self) -> bool:
         """True for the adaptive methods (dopri5, tsit5, lsoda)."""
-        return self.method.lower() in ADAPTIVE
+        return method(self.method).adaptive
 
     def to_data(self) -> dict[str, Any]:
         data = super().to_data()
@@ -139,18 +133,20 @@ class Integration(SpecModel):
         return out
 
 
-def _method_description(method: str) -> dict[str, Any]:
-    from brainspec.integrators.tableaux import FIXED_STEP_METHODS
-
-    tab = {k.lower(): v for k, v in FIXED_STEP_METHODS.items()}.get(method.lower())
+def _method_description(name: str) -> dict[str, Any]:
+    """The stages and update of a fixed-step method, as the specification describes them."""
+    try:
+        tab = method(name).tableau
+    except SpecError:
+        return {}  # an unknown method is refused by Integration itself
     if tab is None:
         return {}
     out: dict[str, Any] = {"number_of_stages": tab.stages}
     stages = tab.stage_texts()
     if stages:
         out["intermediate_expressions"] = {
-            name: IntermediateExpression(name=name, equation=Equation(lhs=name, rhs=text)).to_data()
-            for name, text in stages.items()
+            x: IntermediateExpression(name=x, equation=Equation(lhs=x, rhs=text)).to_data()
+            for x, text in stages.items()
         }
     out["update_expression"] = IntermediateExpression(
         name="dX", equation=Equation(lhs="X_{t+1}", rhs=tab.update_text())
