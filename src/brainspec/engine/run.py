@@ -37,6 +37,7 @@ from brainspec.lower.kernel import KernelSpec
 from brainspec.lower.network import lower_coupling, lower_stimuli
 from brainspec.lower.plan import NetworkArrays, RunPlan, check_trace
 from brainspec.lower.program import Program, program_of
+from brainspec.network.connectome import edges
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
 
 __all__ = [
@@ -212,16 +213,14 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
     """The runtime arrays of the network: edges, delays in steps, coupling and stimulus values."""
     net = experiment.network
     n = net.number_of_nodes
-    weights = np.zeros((n, n)) if net.weights is None else np.asarray(net.weights, dtype=float)
-    lengths = np.zeros((n, n)) if net.lengths is None else np.asarray(net.lengths, dtype=float)
-    targets, sources = np.nonzero(weights)
+    targets, sources, weights, lengths = edges(net)  # sorted by target, then source
     indptr = np.searchsorted(targets, np.arange(n + 1)).astype(np.int64)
     overrides = overrides or {}
     speed = overrides.get("network.conduction_speed", np.array([net.conduction_speed]))
     speed = np.asarray(speed, dtype=float)
     if np.any(speed <= 0):
         raise SpecError("network.conduction_speed must be positive")
-    edge_lengths = lengths[targets, sources][:, None]
+    edge_lengths = lengths[:, None]
     rows = coupling.history_states if coupling is not None else ()
     _check_history(edge_lengths, speed, dt, max(len(rows), 1), n, batch)
     delays = np.rint(edge_lengths / speed[None, :] / dt).astype(np.int64)
@@ -248,9 +247,9 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
         stim_weights[k * modes : (k + 1) * modes, nodes] = weight
     return NetworkArrays(
         n_nodes=n,
-        targets=targets.astype(np.int64),
-        sources=sources.astype(np.int64),
-        weights=weights[targets, sources],
+        targets=targets,
+        sources=sources,
+        weights=weights,
         delays=delays,
         indptr=indptr,
         coupling_params=cparams,

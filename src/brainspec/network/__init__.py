@@ -23,6 +23,7 @@ Examples
 'x_j - x_i'
 """
 
+from brainspec.network.bids import from_bids
 from brainspec.network.connectome import Edges, delays_in_steps, distances, edges, from_matrices
 from brainspec.network.couplings import COUPLINGS, coupling_from_db, list_couplings
 from brainspec.network.datasets import DATASETS, Dataset, from_db, list_db
@@ -34,7 +35,8 @@ from brainspec.network.generators import (
     ring,
     small_world,
 )
-from brainspec.network.loaders import from_bids, from_csv, from_npz, from_tvb_zip, read_tvb_zip
+from brainspec.network.loaders import from_csv, from_tvb_zip, read_tvb_zip
+from brainspec.network.npz import from_npz
 
 __all__ = [
     "COUPLINGS",
