@@ -234,7 +234,7 @@ def test_an_expression_outside_the_kernel_language_is_named():
 
     from llvmlite import ir
 
-    from brainspec.backends.llvm_source import F64, _Expressions
+    from brainspec.backends.llvm_expressions import F64, _Expressions
 
     module = ir.Module()
     fn = ir.Function(module, ir.FunctionType(F64, [F64, F64]), "f")

@@ -28,15 +28,12 @@ from types import SimpleNamespace
 import numpy as np
 import sympy
 
+from brainspec.backends.numpy import vectorised
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.lower.derivatives import jacobian
 from brainspec.symbolic.modes import parameter_value, state_entry
 
 __all__ = ["Setting", "domain_box", "exact", "program", "setting"]
-
-
-#: lambdified field and Jacobian by (free symbols, expressions), oldest dropped first
-_COMPILED: dict = {}
-_CACHE_SIZE = 64
 
 
 def program(dynamics):
@@ -113,21 +110,17 @@ class Setting:
 
     @cached_property
     def jacobian_exprs(self) -> sympy.Matrix:
-        """The exact Jacobian of :attr:`exprs` in the free states."""
-        return sympy.Matrix(self.exprs).jacobian(list(self.symbols))
+        """The exact Jacobian of :attr:`exprs` in the free states (almost everywhere: see
+        :func:`brainspec.lower.derivatives.jacobian`)."""
+        return jacobian(self.exprs, self.symbols)
 
     @cached_property
     def _functions(self):
-        key = (self.symbols, self.exprs)
-        if key not in _COMPILED:
-            if len(_COMPILED) >= _CACHE_SIZE:
-                _COMPILED.pop(next(iter(_COMPILED)))
-            f = sympy.lambdify(self.symbols, list(self.exprs), modules="numpy", dummify=True)
-            j = sympy.lambdify(
-                self.symbols, list(self.jacobian_exprs), modules="numpy", dummify=True
-            )
-            _COMPILED[key] = (f, j)
-        return _COMPILED[key]
+        """The field and its Jacobian on numpy arrays, evaluated as a run evaluates them."""
+        return (
+            vectorised(self.symbols, self.exprs),
+            vectorised(self.symbols, list(self.jacobian_exprs)),
+        )
 
     def residual(self, z: np.ndarray) -> np.ndarray:
         """The free states' derivatives at ``z`` of shape ``(n_free, ...)`` (broadcast)."""

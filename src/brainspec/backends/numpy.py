@@ -14,11 +14,21 @@ True
 from __future__ import annotations
 
 import numpy as np
+import sympy
 
-from brainspec.lower.kernel import kernel_source
+from brainspec.lower.kernel import KernelPrinter, kernel_source
 from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.program import Temporary, structure_key
 
-__all__ = ["NAME", "compile_kernel", "namespace", "render_source", "scalar_namespace", "simulate"]
+__all__ = [
+    "NAME",
+    "compile_kernel",
+    "namespace",
+    "render_source",
+    "scalar_namespace",
+    "simulate",
+    "vectorised",
+]
 
 NAME = "numpy"
 
@@ -72,6 +82,40 @@ def scalar_namespace() -> dict:
 
 _CACHE: dict[str, dict] = {}
 _SCALAR_CACHE: dict[str, dict] = {}
+_FUNCTIONS: dict[str, object] = {}
+#: how many compiled expression functions are kept (oldest dropped first)
+MAX_FUNCTIONS = 128
+
+
+def vectorised(symbols, exprs):
+    """``f(*values) -> tuple``: the numpy values of the sympy ``exprs`` at ``symbols = values``.
+
+    They are printed as the kernels are (:class:`~brainspec.lower.kernel.KernelPrinter`) and
+    run in the same namespace, so ``where``, ``mod``, ``heaviside``, ``min`` or a piecewise
+    definition mean the same in the phase-plane analysis and the continuation as in a run;
+    common subexpressions are computed once. Cached by the expressions.
+
+    Examples
+    --------
+    >>> x, y = sympy.symbols("x y")
+    >>> f = vectorised((x, y), [sympy.Heaviside(x - 1) * y, sympy.Mod(x, 3)])
+    >>> [v.tolist() for v in f(np.array([0.0, 1.0, 4.0]), 2.0)]
+    [[0.0, 1.0, 2.0], [0.0, 1.0, 1.0]]
+    """
+    symbols, exprs = tuple(symbols), tuple(sympy.sympify(e) for e in exprs)
+    key = structure_key((symbols, exprs))
+    if key not in _FUNCTIONS:
+        if len(_FUNCTIONS) >= MAX_FUNCTIONS:
+            _FUNCTIONS.pop(next(iter(_FUNCTIONS)))
+        temps, reduced = sympy.cse(list(exprs), symbols=sympy.numbered_symbols("_e", cls=Temporary))
+        printer = KernelPrinter()
+        lines = [f"def f({', '.join(printer.doprint(s) for s in symbols)}):"]
+        lines += [f"    {printer.doprint(t)} = {printer.doprint(e)}" for t, e in temps]
+        lines.append(f"    return ({''.join(printer.doprint(e) + ', ' for e in reduced)})")
+        scope = namespace()
+        exec(compile("\n".join(lines), f"<brainspec numpy function {key}>", "exec"), scope)
+        _FUNCTIONS[key] = scope["f"]
+    return _FUNCTIONS[key]
 
 
 def _compile_scalar(kernel) -> dict:

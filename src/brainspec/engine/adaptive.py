@@ -54,6 +54,7 @@ import numpy as np
 from brainspec.errors import SimulationError, SpecError
 from brainspec.integrators.methods import METHODS
 from brainspec.integrators.methods import method as integration_method
+from brainspec.lower.derivatives import jacobian
 from brainspec.lower.kernel import KernelPrinter, KernelSpec, argument_names
 from brainspec.lower.plan import RunPlan, check_trace
 
@@ -269,13 +270,7 @@ def jacobian_source(program) -> str | None:
     """
     import sympy
 
-    rhs = sympy.Matrix(program.full_rhs)
-    plain = sorted(rhs.free_symbols, key=str)
-    real = {s: sympy.Symbol(s.name, real=True) for s in plain}
-    back = {r: s for s, r in real.items()}
-    states = [real.get(sympy.Symbol(s), sympy.Symbol(s, real=True)) for s in program.states]
-    jac = rhs.xreplace(real).jacobian(states).xreplace(back)
-    jac = jac.replace(sympy.DiracDelta, lambda *args: sympy.S.Zero)
+    jac = jacobian(program.full_rhs, [sympy.Symbol(s) for s in program.states])
     if jac.has(sympy.Derivative, sympy.Subs):
         log.info(
             "the Jacobian of %s has unevaluated derivatives; LSODA differences it", program.name

@@ -32,7 +32,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy
 
+from brainspec.backends.numpy import vectorised
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.lower.derivatives import jacobian
 from brainspec.symbolic.modes import parameter_value, state_entry
 
 __all__ = ["Compiled", "System", "build_system"]
@@ -41,8 +43,9 @@ __all__ = ["Compiled", "System", "build_system"]
 class Compiled:
     """Numpy values of several sympy expressions, stacked: ``fn(shape, *args) -> (k, *shape)``.
 
-    Constant expressions are evaluated once; the others are lambdified together (with common
-    subexpressions shared).
+    Constant expressions are evaluated once; the others together, printed as the kernels are
+    (:func:`brainspec.backends.numpy.vectorised`: the same meaning of ``where``, ``mod``,
+    ``heaviside`` as in a run, common subexpressions shared).
 
     >>> x, y = sympy.symbols("x y")
     >>> Compiled((x, y), [x * y, sympy.Integer(2), x + 1])((2,), np.array([1.0, 2.0]), 3.0)
@@ -57,9 +60,7 @@ class Compiled:
         self.constants = np.array([float(e) if e.is_number else 0.0 for e in exprs])
         self.live = [i for i, e in enumerate(exprs) if not e.is_number]
         live = [exprs[i] for i in self.live]
-        self.fn = (
-            sympy.lambdify(args, live, modules="numpy", cse=True, dummify=True) if live else None
-        )  # dummies: a user name such as `exp` never shadows a function of the printed code
+        self.fn = vectorised(args, live) if live else None
 
     def __call__(self, shape, *args) -> np.ndarray:
         out = np.empty((self.size, *shape))
@@ -290,10 +291,12 @@ def _compile(prog, rows):
     ps = [sympy.Symbol(p) for p in prog.model_parameters]
     us = [sympy.Symbol(u) for u in prog.coupling_inputs]
     args = (*xs, *ps, *us)
-    F = sympy.Matrix(rhs)
     return (
         Compiled(args, rhs),
-        Compiled(args, F.jacobian(xs)),
-        Compiled(args, F.jacobian(us)) if us else None,
-        [Compiled(args, F.diff(ps[row[1]])) if row[0] == "model" else None for row in rows],
+        Compiled(args, jacobian(rhs, xs)),
+        Compiled(args, jacobian(rhs, us)) if us else None,
+        [
+            Compiled(args, jacobian(rhs, [ps[row[1]]])) if row[0] == "model" else None
+            for row in rows
+        ],
     )
