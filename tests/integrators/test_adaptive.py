@@ -141,11 +141,12 @@ def test_lsoda_exact_jacobian_with_abs_and_minmax():
     np.testing.assert_allclose(lsoda.values, dopri.values, atol=1e-6)
 
 
-def test_lsoda_without_a_printable_jacobian_differences_it():
+def test_lsoda_differentiates_a_step_function_almost_everywhere():
+    """floor' = 0 between its jumps: LSODA gets the exact Jacobian (it was differenced)."""
     from brainspec.lower.program import lower
 
     d = Dynamics(state_variables={"x": {"equation": "-x + 0.1*floor(3*x)", "initial_value": 2.0}})
-    assert jacobian_source(lower(d)) is None
+    assert jacobian_source(lower(d)) == "def jac(u_x, t):\n    return ((-1,),)"
     lsoda = _experiment(d, "lsoda", dt=0.1, duration=2.0, tol=1e-8).run("numpy").integration.data
     dopri = _experiment(d, "dopri5", dt=0.1, duration=2.0, tol=1e-8).run("numpy").integration.data
     np.testing.assert_allclose(lsoda.values, dopri.values, atol=1e-5)

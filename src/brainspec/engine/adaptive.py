@@ -254,8 +254,9 @@ _JACOBIANS: dict[str, Callable | None] = {}
 def jacobian_source(program) -> str | None:
     """Source of ``jac(<states>, <parameters>, <inputs>, t)`` -> the Jacobian rows, or ``None``.
 
-    Differentiated with real symbols (so ``d|x|/dx = sign(x)``); ``DiracDelta`` (the derivative
-    of a step) is taken as 0, its value almost everywhere.
+    Differentiated almost everywhere (:func:`brainspec.lower.derivatives.jacobian`: ``d|x|/dx =
+    sign(x)``, steps and ``floor`` have derivative 0); ``None`` where sympy leaves a derivative
+    unevaluated or a term cannot be printed (LSODA then differences the field).
 
     Examples
     --------
@@ -265,8 +266,9 @@ def jacobian_source(program) -> str | None:
     >>> print(jacobian_source(lower(d)))
     def jac(u_x, t):
         return ((-u_x*sign(u_x) - abs_(u_x),),)
-    >>> jacobian_source(lower(Dynamics(state_variables={"x": {"equation": "floor(x)"}}))) is None
-    True
+    >>> print(jacobian_source(lower(Dynamics(state_variables={"x": {"equation": "floor(x)"}}))))
+    def jac(u_x, t):
+        return ((0,),)
     """
     import sympy
 

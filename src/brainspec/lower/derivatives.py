@@ -1,8 +1,9 @@
 """Derivatives of a model's expressions, as every consumer takes them.
 
-The Jacobian of a vector field is taken with real symbols, so that ``d|x|/dx = sign(x)`` (not
-sympy's complex form), and with ``DiracDelta`` (the derivative of a step: ``heaviside``,
-``where``) taken as 0, its value almost everywhere. The adaptive integrators (LSODA's exact
+The Jacobian of a vector field is taken almost everywhere: with real symbols, so that
+``d|x|/dx = sign(x)`` (not sympy's complex form); ``DiracDelta`` (the derivative of a step:
+``heaviside``, ``sign``) and the derivatives of ``floor`` and ``ceiling`` taken as 0; and
+``mod(a, m)`` differentiated as ``a - m*floor(a/m)`` (sympy leaves it unevaluated). The adaptive integrators (LSODA's exact
 Jacobian), the phase-plane analysis and the continuation all use :func:`jacobian`.
 
 Examples
@@ -11,6 +12,8 @@ Examples
 >>> x, y = sympy.symbols("x y")
 >>> jacobian([-abs(x) * x + sympy.Heaviside(x - y)], [x, y])
 Matrix([[-x*sign(x) - Abs(x), 0]])
+>>> jacobian([sympy.Mod(2 * y + 1, 3) + sympy.floor(x)], [x, y])
+Matrix([[0, 2]])
 """
 
 from __future__ import annotations
@@ -30,5 +33,15 @@ def jacobian(exprs: Sequence[sympy.Expr], symbols: Sequence[sympy.Symbol]) -> sy
     real = {s: sympy.Symbol(s.name, real=True) for s in free if not s.is_real}
     back = {r: s for s, r in real.items()}
     wrt = [real.get(s, s) for s in symbols]
-    out = matrix.xreplace(real).jacobian(wrt).xreplace(back)
-    return out.replace(sympy.DiracDelta, lambda *args: sympy.S.Zero)
+    smooth = matrix.xreplace(real).replace(sympy.Mod, lambda a, m: a - m * sympy.floor(a / m))
+    out = smooth.jacobian(wrt).xreplace(back)
+    out = out.replace(sympy.DiracDelta, lambda *args: sympy.S.Zero)
+    out = out.replace(_of_a_step, lambda d: sympy.S.Zero)
+    return out.replace(lambda e: isinstance(e, sympy.Subs), lambda e: e.doit())
+
+
+def _of_a_step(expr) -> bool:
+    """A derivative of ``floor`` or ``ceiling``: 0 almost everywhere."""
+    return isinstance(expr, sympy.Derivative) and isinstance(
+        expr.expr, (sympy.floor, sympy.ceiling)
+    )
