@@ -129,19 +129,49 @@ def test_values_and_prose_reuse_the_kernel(part, base_key):
     assert key_after(VALUE_EDITS[part]) == base_key
 
 
-def test_the_key_is_the_same_in_every_process(base_key):
+HASH_SEED_PROGRAM = """
+import hashlib, sys
+sys.path.insert(0, sys.argv[1])
+from test_kernel_key import base
+from brainspec import Dynamics, SimulationExperiment
+from brainspec.backends.llvm import render_source
+from brainspec.engine.run import make_plan
+from brainspec.lower.kernel import kernel_source
+
+switches = Dynamics(system_type="discrete", state_variables={
+    "x": {"equation": "x + 0.25", "initial_value": -2.5},
+    "m": {"equation": "mod(x, 0.75) + 10*mod(x, -0.75) + 100*(x % 2)"},
+    "w": {"equation": "where(x > -1 and x < 1, 1, where(not x >= 0 or x == 0.5, 2, 3))"},
+    "s": {"equation": "sign(x) + 10*heaviside(x) + 100*heaviside(x, 0.25) + min(x, 1, m)"}})
+for exp in (base(), SimulationExperiment(dynamics=switches),
+            SimulationExperiment(dynamics=Dynamics.from_db("JansenRit"))):
+    kernel = make_plan(exp).kernel
+    text = kernel_source(kernel) + render_source(kernel)
+    print(kernel.key, hashlib.sha256(text.encode()).hexdigest())
+"""
+
+
+def test_the_kernel_is_the_same_in_every_process(base_key):
+    """Key, kernel text and LLVM IR do not follow Python's per-process string hashing (sympy
+    keeps terms in hash order): every process, every Dask worker, compiles the same kernel and
+    gets the same rounding."""
+    import os
     import subprocess
     import sys
 
-    code = (
-        "import sys; sys.path.insert(0, sys.argv[1]); from test_kernel_key import base; "
-        "from brainspec.engine.run import make_plan; print(make_plan(base()).kernel.key)"
-    )
     here = str(__import__("pathlib").Path(__file__).parent)
-    out = subprocess.run(
-        [sys.executable, "-c", code, here], capture_output=True, text=True, check=True
-    )
-    assert out.stdout.strip() == base_key
+    outputs = set()
+    for seed in ("0", "1", "2"):
+        out = subprocess.run(
+            [sys.executable, "-c", HASH_SEED_PROGRAM, here],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        )
+        outputs.add(out.stdout)
+    assert len(outputs) == 1
+    assert outputs.pop().split()[0] == base_key
 
 
 def decay_with(body: str) -> SimulationExperiment:

@@ -50,6 +50,7 @@ __all__ = [
     "SMALL_FUNCTION_OPS",
     "Program",
     "Temporary",
+    "canonical",
     "lower",
     "program_of",
     "structure_key",
@@ -282,10 +283,12 @@ def lower(spec, noise_expression: str | None = None) -> Program:
         return _pass_parameters(_inline_functions(expr, small), used)
 
     derived_params = tuple(
-        (name, _inline_functions(expr, funcs)) for name, expr in parsed.derived_parameters.items()
+        (name, canonical(_inline_functions(expr, funcs)))
+        for name, expr in parsed.derived_parameters.items()
     )
     functions = tuple(
-        (name, (*args, *used[name]), prepare(body)) for name, (args, body) in kept.items()
+        (name, (*args, *used[name]), canonical(prepare(body)))
+        for name, (args, body) in kept.items()
     )
     dv_names = [sympy.Symbol(n) for n in parsed.derived_variables]
     dv_exprs = [prepare(e) for e in parsed.derived_variables.values()]
@@ -294,9 +297,11 @@ def lower(spec, noise_expression: str | None = None) -> Program:
     if noise_expression:
         noise = [prepare(e) for e in _noise_expressions(dynamics, noise_expression)]
 
-    targets = rhs + dv_exprs + list(noise or ())
+    targets = [canonical(e) for e in rhs + dv_exprs + list(noise or ())]
     temps = sympy.numbered_symbols("_t", cls=Temporary)
     replacements, reduced = sympy.cse(targets, symbols=temps, optimizations="basic")
+    replacements = [(t, canonical(e)) for t, e in replacements]
+    reduced = [canonical(e) for e in reduced]
     n, m = len(rhs), len(dv_exprs)
     assignments = dict(replacements)
     assignments.update(zip(dv_names, reduced[n : n + m], strict=True))
@@ -316,6 +321,30 @@ def lower(spec, noise_expression: str | None = None) -> Program:
         discrete=dynamics.is_discrete,
         uses_time=parsed.uses_time,
     )
+
+
+def canonical(expr: sympy.Expr) -> sympy.Expr:
+    """``expr`` with the terms of every sum and the factors of every product in one order
+    (sympy's sort key, then the terms' own canonical text), however it was built: sympy's
+    rewriting (``cse``, substitutions) keeps terms in orders that follow Python's per-process
+    string hashing, which would give each process (each Dask worker) another kernel text, key and
+    rounding. Nothing is re-evaluated.
+
+    Examples
+    --------
+    >>> x, y = sympy.symbols("x y")
+    >>> one = sympy.Add(sympy.Mod(y, 2), 10 * sympy.Mod(x, 3), evaluate=False)
+    >>> two = sympy.Add(10 * sympy.Mod(x, 3), sympy.Mod(y, 2), evaluate=False)
+    >>> one.args == two.args, canonical(one).args == canonical(two).args
+    (False, True)
+    """
+    if not expr.args:
+        return expr
+    args = [canonical(a) for a in expr.args]
+    if isinstance(expr, (sympy.Add, sympy.Mul)):
+        args.sort(key=lambda a: (sympy.default_sort_key(a), sympy.srepr(a)))
+        return expr.func(*args, evaluate=False)
+    return expr.func(*args)
 
 
 def _noise_expressions(dynamics, text: str) -> list[sympy.Expr]:
