@@ -51,8 +51,8 @@ def cold_caches():
 
     os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
     program._PROGRAMS.clear()
-    model._parse_cached.cache_clear()
-    model._scalar_cached.cache_clear()
+    model._PARSED.clear()
+    model._SCALAR.clear()
     nb._CACHE.clear()
     llvm._CACHE.clear()
     for name in [m for m in sys.modules if m.startswith("brainspec_numba_")]:

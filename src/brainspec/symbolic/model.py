@@ -21,7 +21,6 @@ import json
 import keyword
 import unicodedata
 from dataclasses import dataclass
-from functools import lru_cache
 from graphlib import CycleError, TopologicalSorter
 from typing import TYPE_CHECKING
 
@@ -94,29 +93,39 @@ def parse_dynamics(dynamics: Dynamics) -> ParsedDynamics:
     brainspec.SpecError
         For the first problem found, naming the model, the entry and the equation.
     """
-    text = json.dumps(dynamics.to_data())
-    return _parse_cached(text)
+    return _parsed(dynamics, json.dumps(dynamics.to_data()))
 
 
 def parse_scalar(dynamics: Dynamics) -> ParsedDynamics:
     """:func:`parse_dynamics` with the modes written out (cached; see
     :func:`brainspec.symbolic.modes.expand_modes`)."""
-    return _scalar_cached(json.dumps(dynamics.to_data()))
-
-
-@lru_cache(maxsize=256)
-def _scalar_cached(text: str) -> ParsedDynamics:
-    from brainspec.schema.dynamics import Dynamics
     from brainspec.symbolic.modes import expand_modes
 
-    return expand_modes(_parse_cached(text), Dynamics.model_validate(json.loads(text)))
+    text = json.dumps(dynamics.to_data())
+    if text not in _SCALAR:
+        _remember(_SCALAR, text, expand_modes(_parsed(dynamics, text), dynamics))
+    return _SCALAR[text]
 
 
-@lru_cache(maxsize=256)
-def _parse_cached(text: str) -> ParsedDynamics:
-    from brainspec.schema.dynamics import Dynamics
+#: parsed models (as written, and with their modes written out) by the model's JSON text: a
+#: model edited afterwards has another text, so it is parsed again
+_PARSED: dict[str, ParsedDynamics] = {}
+_SCALAR: dict[str, ParsedDynamics] = {}
+#: how many parsed models each cache keeps (oldest dropped first)
+MAX_PARSED = 256
 
-    return _Parser(Dynamics.model_validate(json.loads(text))).run()
+
+def _parsed(dynamics: Dynamics, text: str) -> ParsedDynamics:
+    """The parse of ``dynamics``, whose JSON text is ``text`` (parsed once per text)."""
+    if text not in _PARSED:
+        _remember(_PARSED, text, _Parser(dynamics).run())
+    return _PARSED[text]
+
+
+def _remember(cache: dict, key: str, value: ParsedDynamics) -> None:
+    if len(cache) >= MAX_PARSED:
+        cache.pop(next(iter(cache)))
+    cache[key] = value
 
 
 class _Parser:
