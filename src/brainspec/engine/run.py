@@ -294,9 +294,9 @@ def _check_run(plan: RunPlan, keep_nonfinite: bool) -> None:
 def _method_name(method: str) -> str:
     if method == "map":
         return method
-    from brainspec.integrators.tableaux import tableau
+    from brainspec.integrators.methods import method as integration_method
 
-    return tableau(method).name
+    return integration_method(method).name
 
 
 def _derived_parameters(prog: Program, params: np.ndarray) -> None:

@@ -299,7 +299,7 @@ def run_exploration(
 def _one_backend(experiment, plan, n_members: int, backend: str) -> str:
     """``backend``, with ``"auto"`` chosen once by the whole sweep's work (``plan``: one
     member's), so that every chunk runs on the same backend whatever its size."""
-    if (backend or "auto").lower() != "auto":
+    if backend is not None and (not isinstance(backend, str) or backend.lower() != "auto"):
         return backend
     from brainspec.backends.registry import get_backend
 

@@ -239,7 +239,7 @@ class KernelPrinter(StrPrinter):
 class KernelSpec:
     """What one kernel is generated for: the program and the structural run options.
 
-    ``method`` is a fixed-step method name (see :mod:`brainspec.integrators.tableaux`) or ``"map"``
+    ``method`` is a fixed-step method name (see :mod:`brainspec.integrators.methods`) or ``"map"``
     for discrete systems; ``noise`` is ``"none"``, ``"additive"`` or ``"multiplicative"`` and
     ``noise_states`` the indices of the noisy states; ``clamp`` holds ``(state index, lo, hi)``.
     """
@@ -255,9 +255,11 @@ class KernelSpec:
     @cached_property
     def key(self) -> str:
         """:func:`~brainspec.lower.structure_key` of everything the kernel is made from: the
-        program (all equations, user functions, derived quantities), method, noise, clamps,
-        coupling and stimuli. Every compile cache keys by it."""
-        return structure_key(self)
+        program (all equations, user functions, derived quantities), the method and its
+        tableau, noise, clamps, coupling and stimuli. Every compile cache keys by it."""
+        from brainspec.integrators.methods import METHODS
+
+        return structure_key(self, METHODS.get(self.method))
 
 
 def argument_names(program: Program) -> list[str]:
@@ -292,7 +294,7 @@ def _combination(coefficients, names: list[str]) -> str:
 @refuse_deep_nesting
 def kernel_source(spec: KernelSpec) -> str:
     """The generated source for ``spec`` (see the module docstring)."""
-    from brainspec.integrators.tableaux import tableau
+    from brainspec.integrators.methods import method
 
     prog = spec.program
     printer = KernelPrinter()
@@ -354,7 +356,12 @@ def kernel_source(spec: KernelSpec) -> str:
             body.append(f"next_{s} = f_{s}{noise_term(s, ['g0'])}")
             body += clamp(f"next_{s}", i)
     else:
-        tab = tableau(spec.method)
+        tab = method(spec.method).tableau
+        if tab is None:
+            raise SpecError(
+                f"'{spec.method}' is an adaptive method: it has no fixed-step kernel",
+                hint="adaptive methods run through brainspec.engine.adaptive",
+            )
         if spec.noise != "none" and not tab.stochastic:
             raise SpecError(
                 f"integration method '{spec.method}' has no stochastic form",

@@ -163,14 +163,15 @@ class Program:
         return "\n".join(lines)
 
 
-def structure_key(obj) -> str:
+def structure_key(obj, *also) -> str:
     """The cache key of a lowered object: a hash of everything that shapes the code made from it.
 
     ``obj`` is a frozen dataclass (a :class:`Program`, a coupling or stimulus term, a kernel
     spec...); every field that takes part in its equality goes in (a field added later does
     too), sympy expressions as ``srepr`` (exact: floats with all their digits, symbols with their
     class and assumptions), nested objects with a ``key`` by that key, and brainspec's version.
-    Every compile cache (in memory, on disk, on Dask workers) keys by it.
+    Every compile cache (in memory, on disk, on Dask workers) keys by it. ``also`` are further
+    objects described into the key (a kernel's method tableau).
 
     Examples
     --------
@@ -183,6 +184,7 @@ def structure_key(obj) -> str:
     from brainspec._version import __version__
 
     text = f"brainspec {__version__}: {_describe(obj, top=True)}"
+    text += "".join(f"; {_describe(extra)}" for extra in also)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 

@@ -15,10 +15,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from brainspec.errors import SpecError
-from brainspec.integrators.methods import method
+from brainspec.integrators.methods import Method, method
 from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.continuation import Continuation
 from brainspec.schema.dynamics import Dynamics, Equation
@@ -112,6 +112,13 @@ class Integration(SpecModel):
                     hint=f"{key} is derived from the method; remove it or change the method",
                 )
         return data
+
+    @field_validator("method", mode="before")
+    @classmethod
+    def _method_object(cls, value: Any) -> Any:
+        """A :class:`~brainspec.integrators.methods.Method` object stands for its name (and is
+        registered, so that the name resolves)."""
+        return method(value).name if isinstance(value, Method) else value
 
     @model_validator(mode="after")
     def _check_method(self) -> Integration:
