@@ -109,3 +109,20 @@ def test_a_stable_equilibrium_is_where_a_run_settles(kind):
     final = exp.run("numpy").integration.data.values[-1]
     nearest = min(stable, key=lambda p: np.hypot(p.state["x"] - final[0], p.state["y"] - final[1]))
     np.testing.assert_allclose(final, [nearest.state["x"], nearest.state["y"]], atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("equation", "smooth"),
+    [
+        ("-abs(x)", False),  # x = 0: the kink of abs
+        ("where(x > 0, -x, -2*x)", False),  # x = 0: where the two branches meet
+        ("-x + heaviside(x - 2, 0.5)", True),  # x = 0, far from the step at 2
+        ("-x + 0.1*min(x - 1, 0)", True),  # x = -1/11, away from x = 1
+        ("-max(x, 0) - 2*min(x, 0)", False),  # x = 0, where max and min switch
+    ],
+)
+def test_an_equilibrium_on_a_switching_surface_is_flagged(equation, smooth):
+    d = Dynamics(state_variables={"x": {"equation": equation, "domain": {"lo": -3, "hi": 3}}})
+    (point,) = d.fixed_points()
+    assert point.smooth is smooth
+    assert ("on a switching surface" in repr(point)) is not smooth

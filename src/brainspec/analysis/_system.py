@@ -30,7 +30,7 @@ import sympy
 
 from brainspec.backends.numpy import vectorised
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.lower.derivatives import jacobian
+from brainspec.lower.derivatives import jacobian, switching_functions
 from brainspec.symbolic.modes import parameter_value, state_entry
 
 __all__ = ["Setting", "domain_box", "exact", "program", "setting"]
@@ -121,6 +121,21 @@ class Setting:
             vectorised(self.symbols, self.exprs),
             vectorised(self.symbols, list(self.jacobian_exprs)),
         )
+
+    @cached_property
+    def _switches(self):
+        """The switching functions of the field (zero where it is not smooth), on numpy."""
+        found = switching_functions(self.exprs)
+        return vectorised(self.symbols, found) if found else None
+
+    def on_switch(self, z: np.ndarray, tol: float = 1e-9) -> bool:
+        """Whether the point ``z`` (``(n_free,)``) lies on a switching surface of the field
+        (a switching function within ``tol`` of zero, relative to the point's size)."""
+        if self._switches is None:
+            return False
+        with np.errstate(all="ignore"):
+            values = np.abs(np.array(self._switches(*z), dtype=float))
+        return bool(np.any(values <= tol * (1.0 + float(np.max(np.abs(z), initial=0.0)))))
 
     def residual(self, z: np.ndarray) -> np.ndarray:
         """The free states' derivatives at ``z`` of shape ``(n_free, ...)`` (broadcast)."""

@@ -273,8 +273,9 @@ def fixed_points(
             continue
         eig = np.linalg.eigvals(J).astype(complex)
         stability = classify(eig, scale=float(np.linalg.norm(J)), rtol=rtol)
+        smooth = not st.on_switch(p)
         p = np.where(np.abs(p) <= 1e-14 * width, 0.0, p)  # print -0.0 and 1e-17 as 0
-        result.append(FixedPoint(st.full_state(p), eig, stability, J, free, used))
+        result.append(FixedPoint(st.full_state(p), eig, stability, J, free, used, smooth))
     return result
 
 

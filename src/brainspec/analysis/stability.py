@@ -101,6 +101,11 @@ class FixedPoint:
         The names of the solved states (the others were held fixed).
     method
         ``"symbolic"`` (sympy) or ``"newton"`` (numerical root finding).
+    smooth
+        False for an equilibrium on a switching surface of the field (where a ``heaviside``,
+        ``abs``, ``sign``, ``min``/``max``, ``floor``, ``mod`` or a condition switches): the
+        field is not differentiable there, so the Jacobian, the eigenvalues and the stability
+        are those of one side (the almost-everywhere derivative), not a linearisation.
     """
 
     state: dict[str, float]
@@ -109,6 +114,7 @@ class FixedPoint:
     jacobian: np.ndarray
     solved: tuple[str, ...]
     method: str
+    smooth: bool = True
 
     @property
     def stable(self) -> bool:
@@ -117,4 +123,5 @@ class FixedPoint:
 
     def __repr__(self) -> str:
         where = ", ".join(f"{k}={v:.6g}" for k, v in self.state.items())
-        return f"FixedPoint({where}, stability={self.stability!r})"
+        edge = "" if self.smooth else ", on a switching surface"
+        return f"FixedPoint({where}, stability={self.stability!r}{edge})"

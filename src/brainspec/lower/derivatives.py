@@ -22,7 +22,7 @@ from collections.abc import Sequence
 
 import sympy
 
-__all__ = ["jacobian"]
+__all__ = ["jacobian", "switching_functions"]
 
 
 def jacobian(exprs: Sequence[sympy.Expr], symbols: Sequence[sympy.Symbol]) -> sympy.Matrix:
@@ -45,3 +45,38 @@ def _of_a_step(expr) -> bool:
     return isinstance(expr, sympy.Derivative) and isinstance(
         expr.expr, (sympy.floor, sympy.ceiling)
     )
+
+
+def switching_functions(exprs: Sequence[sympy.Expr]) -> list[sympy.Expr]:
+    """Functions that vanish exactly where ``exprs`` are not smooth: the argument of every
+    ``heaviside``, ``sign`` and ``abs``, ``lhs - rhs`` of every condition, ``a - b`` of ``min``
+    and ``max``, and ``sin(pi*a)`` for ``floor(a)``, ``ceiling(a)`` and ``mod(a, m)`` (``a/m``).
+    Away from their zeros the Jacobian of :func:`jacobian` is the field's derivative; on one it
+    is the derivative of one side only.
+
+    Examples
+    --------
+    >>> x, y = sympy.symbols("x y")
+    >>> switching_functions([abs(x) + sympy.Heaviside(y - 1), sympy.Max(x, y)])
+    [x, y - 1, x - y]
+    """
+    found: list[sympy.Expr] = []
+    for expr in exprs:
+        for node in sympy.preorder_traversal(expr):
+            found += _switches_of(node)
+    return list(dict.fromkeys(found))
+
+
+def _switches_of(node) -> list[sympy.Expr]:
+    if isinstance(node, (sympy.Heaviside, sympy.sign, sympy.Abs)):
+        return [node.args[0]]
+    if isinstance(node, sympy.core.relational.Relational):
+        return [node.lhs - node.rhs]
+    if isinstance(node, (sympy.Min, sympy.Max)):
+        args = node.args
+        return [a - b for i, a in enumerate(args) for b in args[i + 1 :]]
+    if isinstance(node, (sympy.floor, sympy.ceiling)):
+        return [sympy.sin(sympy.pi * node.args[0])]
+    if isinstance(node, sympy.Mod):
+        return [sympy.sin(sympy.pi * node.args[0] / node.args[1])]
+    return []
