@@ -27,6 +27,7 @@ brainspec.errors.SpecError: unknown backend 'fortran'
 
 from __future__ import annotations
 
+import functools
 import importlib
 import importlib.util
 from typing import Protocol
@@ -57,9 +58,11 @@ class Backend(Protocol):
     def simulate(self, plan) -> np.ndarray: ...
 
 
-def available() -> list[str]:
-    """The backends whose libraries are installed."""
-    return [b for b in BACKENDS if importlib.util.find_spec(_LIBRARIES[b]) is not None]
+@functools.lru_cache(maxsize=1)
+def available() -> tuple[str, ...]:
+    """The backends whose libraries are installed (looked up once per process: ``auto``
+    asks on every run)."""
+    return tuple(b for b in BACKENDS if importlib.util.find_spec(_LIBRARIES[b]) is not None)
 
 
 def get_backend(name: str | Backend = "auto", *, plan=None, adaptive: str | None = None):
