@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-import time
+import threading
 import warnings
 
 import numpy as np
@@ -197,15 +197,22 @@ def test_default_box_around_the_initial_value():
 
 
 def test_symbolic_bounded_by_time_falls_back_to_newton(monkeypatch):
+    """A solve that does not end within the timeout is abandoned, not waited for: it is still
+    running when the answer (from Newton) comes back."""
+    release, finished = threading.Event(), threading.Event()
+
     def slow(*args, **kwargs):
-        time.sleep(30)
+        release.wait(60)
+        finished.set()
 
     monkeypatch.setattr(fp_module.sympy, "solve", slow)
     fp_module._SOLVED.clear()
     d = model({"x": "x - x**3 + 0.001", "y": "-y"})
-    start = time.perf_counter()
-    points = fixed_points(d, domain={"x": (-2, 2), "y": (-1, 1)}, timeout=0.2)
-    assert time.perf_counter() - start < 5
+    try:
+        points = fixed_points(d, domain={"x": (-2, 2), "y": (-1, 1)}, timeout=0.2)
+        assert not finished.is_set()
+    finally:
+        release.set()
     assert len(points) == 3 and {p.method for p in points} == {"newton"}
 
 
