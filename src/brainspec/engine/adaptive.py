@@ -54,7 +54,6 @@ import numpy as np
 from brainspec.errors import SimulationError, SpecError
 from brainspec.integrators.methods import METHODS
 from brainspec.integrators.methods import method as integration_method
-from brainspec.lower.derivatives import jacobian
 from brainspec.lower.kernel import KernelPrinter, KernelSpec, argument_names
 from brainspec.lower.plan import RunPlan, check_trace
 
@@ -272,7 +271,7 @@ def jacobian_source(program) -> str | None:
     """
     import sympy
 
-    jac = jacobian(program.full_rhs, [sympy.Symbol(s) for s in program.states])
+    jac = program.jacobian
     if jac.has(sympy.Derivative, sympy.Subs):
         log.info(
             "the Jacobian of %s has unevaluated derivatives; LSODA differences it", program.name

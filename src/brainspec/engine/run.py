@@ -42,6 +42,7 @@ from brainspec.symbolic.modes import element, parameter_shape, parameter_value, 
 
 __all__ = [
     "check_finite",
+    "history_numbers",
     "make_plan",
     "network_arrays",
     "noise_seed",
@@ -258,17 +259,28 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
     )
 
 
+def history_numbers(edge_lengths, speed: float, dt: float, n_history: int, n_nodes: int):
+    """``(horizon, numbers per member)`` of a network's delay history: the backends keep
+    ``horizon`` = the longest delay in steps + 1 steps of the ``n_history`` coupling variables
+    at every node, and one delay per edge (``inf`` where the delays are not finite).
+
+    >>> history_numbers(np.array([3.0, 6.0]), speed=3.0, dt=0.5, n_history=1, n_nodes=2)
+    (5, 12)
+    """
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        longest = float(np.rint(np.max(edge_lengths) / speed / dt))  # = the delays' max
+    horizon = int(longest) + 1 if np.isfinite(longest) else math.inf
+    return horizon, horizon * n_history * n_nodes + edge_lengths.size
+
+
 def _check_history(edge_lengths, speed, dt: float, n_history: int, n: int, batch: int) -> None:
     """Refuse a delay history that would not fit the memory budget, before anything of its size
-    is allocated: the backends keep ``horizon = longest delay + 1`` steps of the ``n_history``
-    coupling variables for every node and member (float64), and the delays are one integer per
-    edge and member."""
+    is allocated (:func:`history_numbers` float64 numbers per member)."""
     if not edge_lengths.size:
         return
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        longest = float(np.rint(edge_lengths.max() / speed.min() / dt))  # = the delays' max
-    horizon = int(longest) + 1 if np.isfinite(longest) else math.inf
-    nbytes = (horizon * n_history * n + edge_lengths.size) * batch * 8
+    horizon, numbers = history_numbers(edge_lengths, speed.min(), dt, n_history, n)
+    longest = horizon - 1
+    nbytes = numbers * batch * 8
     sizes = [(horizon, "step"), (n_history, "coupling variable"), (n, "node")]
     if batch > 1:
         sizes.append((batch, "member"))

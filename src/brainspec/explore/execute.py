@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.explore.reduce import ChunkSink, kept_shape
+from brainspec.explore.reduce import ChunkSink, check_kept, kept_shape
 from brainspec.explore.sweeps import members_of
 
 __all__ = ["DEFAULT_MEMORY_BUDGET", "TASK_RETRIES", "ChunkResult", "run_chunk", "run_exploration"]
@@ -208,7 +208,9 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
+    from brainspec.engine.run import history_numbers
     from brainspec.lower.network import lower_coupling
+    from brainspec.network.connectome import edges
     from brainspec.symbolic.modes import per_mode
 
     integ, net, d = experiment.integration, experiment.network, experiment.dynamics
@@ -223,14 +225,13 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
         rows += -(-steps // exploration.subsample)
     n_nodes = net.number_of_nodes
     numbers = rows * len(per_mode(d.state_variables, d.number_of_modes)) * n_nodes
-    if experiment.coupling is not None and net.weights is not None and net.lengths is not None:
-        lengths = np.asarray(net.lengths, dtype=float)[np.asarray(net.weights, dtype=float) != 0]
+    lengths = edges(net).lengths
+    if experiment.coupling is not None and net.lengths is not None and lengths.size:
         swept = [a.values() for a in exploration.axes if a.target == "network.conduction_speed"]
         speed = min(min(v) for v in swept) if swept else net.conduction_speed  # the most delay
-        if lengths.size and speed > 0:
-            horizon = float(np.rint(lengths.max() / speed / dt)) + 1
+        if speed > 0:
             n_history = max(len(lower_coupling(experiment).history_states), 1)
-            numbers += horizon * n_history * n_nodes + lengths.size
+            numbers += history_numbers(lengths, speed, dt, n_history, n_nodes)[1]
     return int(max(1, min(memory_budget, memory_limit()) // (numbers * 8)))
 
 
@@ -256,17 +257,16 @@ def run_exploration(
 ):
     """Run exploration ``name`` of ``experiment``; returns an ExplorationResult."""
     from brainspec.engine.run import noise_seed, plan_of
-    from brainspec.explore.reduce import check_kept
     from brainspec.explore.store import ChunkStore
     from brainspec.results import ExplorationResult
 
     exploration = _exploration(experiment, name)
     members = members_of(experiment, exploration)
-    if store is None:  # a store holds the members' data on disk
-        check_kept(experiment, exploration, members.size)
-    size = _chunk_size(exploration, experiment, memory_budget)
     plan = plan_of(experiment, batch=1)
     shape = kept_shape(exploration, plan)
+    if store is None:  # a store holds the members' data on disk
+        check_kept(exploration, shape, members.size)
+    size = _chunk_size(exploration, experiment, memory_budget)
     backend = _one_backend(experiment, plan, members.size, backend)
     sink = ChunkStore.open(store, experiment, name, members.size, size, shape) if store else None
     with sink if sink is not None else contextlib.nullcontext():

@@ -194,9 +194,10 @@ def kept_shape(exploration, plan) -> tuple[int, ...]:
     return (rows, n_states, n_nodes)
 
 
-def check_kept(experiment, exploration, n_members: int, copies: int = 2) -> None:
-    """Refuse an exploration whose kept data (all members) would not fit the memory budget,
-    before any member runs: ``members x rows | reductions x states x nodes`` float64 numbers,
+def check_kept(exploration, shape: tuple[int, ...], n_members: int, copies: int = 2) -> None:
+    """Refuse an exploration whose kept data (all members, each of :func:`kept_shape`
+    ``shape``) would not fit the memory budget, before any member runs:
+    ``members x rows | reductions x states x nodes`` float64 numbers,
     ``copies`` times (the chunks' results and the array they are gathered into; a result with
     one node adds the labelled copy that drops the node axis).
 
@@ -204,31 +205,23 @@ def check_kept(experiment, exploration, n_members: int, copies: int = 2) -> None
     --------
     >>> import os
     >>> from brainspec import Dynamics, SimulationExperiment
+    >>> from brainspec.engine.run import plan_of
     >>> from brainspec.schema import Exploration, ExplorationAxis, Range
     >>> d = Dynamics(state_variables={"x": {"equation": "-a*x"}}, parameters={"a": {"value": 1}})
     >>> exp = SimulationExperiment(dynamics=d)
     >>> exp.explorations["e"] = Exploration(
     ...     name="e", space=ExplorationAxis(parameter="a", domain=Range(lo=0, hi=1, n=1000)))
     >>> os.environ["BRAINSPEC_MEMORY_LIMIT"] = "100 MB"
-    >>> check_kept(exp, exp.explorations["e"], 1000)
+    >>> e = exp.explorations["e"]
+    >>> check_kept(e, kept_shape(e, plan_of(exp, batch=1)), 1000)
     Traceback (most recent call last):
     ...
     brainspec.errors.SpecError: the traces exploration 'e' keeps (1000 members x 81920 rows x 1 state variable x 1 node, gathered from its chunks) would need 2.0 GB, more than the memory budget of 100.0 MB
       hint: keep=['mean', 'std'] (or other reductions) streams statistics instead of traces, a larger subsample keeps fewer rows, run(store='sweep.zarr') writes each chunk to disk, or raise $BRAINSPEC_MEMORY_LIMIT (now 100 MB)
     >>> del os.environ["BRAINSPEC_MEMORY_LIMIT"]
     """
-    from brainspec.symbolic.modes import per_mode
-
-    d, integ = experiment.dynamics, experiment.integration
-    n_states = len(per_mode(d.state_variables, d.number_of_modes))
-    n_nodes = experiment.network.number_of_nodes
-    n_records = round(integ.duration / integ.step_size) - round(
-        integ.transient_time / integ.step_size
-    )
-    if exploration.reductions:
-        inner, noun = len(exploration.reductions), "reduction"
-    else:
-        inner, noun = len(range(exploration.subsample - 1, n_records, exploration.subsample)), "row"
+    inner, n_states, n_nodes = shape
+    noun = "reduction" if exploration.reductions else "row"
     copies += n_nodes == 1
     nbytes = array_bytes((n_members, inner, n_states, n_nodes), 8 * copies)
     sizes = dimensions(

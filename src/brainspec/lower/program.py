@@ -41,6 +41,7 @@ import sympy
 from sympy.core.function import AppliedUndef
 
 from brainspec.errors import refuse_deep_nesting
+from brainspec.lower.derivatives import jacobian
 from brainspec.symbolic.model import TIME, ParsedDynamics
 from brainspec.symbolic.modes import mode_expressions, parameter_shape
 from brainspec.symbolic.parse import called_functions, free_names
@@ -120,9 +121,9 @@ class Program:
 
     @cached_property
     def jacobian(self) -> sympy.Matrix:
-        """The exact Jacobian ``d f_i / d x_j`` of the vector field."""
-        symbols = [sympy.Symbol(s) for s in self.states]
-        return sympy.Matrix(self.full_rhs).jacobian(symbols)
+        """The exact Jacobian ``d f_i / d x_j`` of the vector field, almost everywhere (see
+        :func:`brainspec.lower.derivatives.jacobian`)."""
+        return jacobian(self.full_rhs, [sympy.Symbol(s) for s in self.states])
 
     @property
     def time_symbol(self) -> sympy.Symbol:
