@@ -221,8 +221,8 @@ def test_clamped_states_constant_derivatives_and_inputs(engine):
 def test_render_source_is_the_compiled_module(spring):
     kernel = make_plan(experiment(spring)).kernel
     text = nb.render_source(kernel)
-    assert "def integrate(X, P, C, W, dt, start, count, n_transient, out):" in text
-    assert "for _j in range(_B):" in text  # members innermost, in blocks
+    assert "def _integrate_block(X, P, C, W, out, dt, start, count, n_transient, b0, b1):" in text
+    assert "for _j in range(64):" in text  # members innermost, in blocks
     assert text == nb.render_source(kernel)  # deterministic: its hash names the cache file
     scope = nb.compile_kernel(kernel)
     assert scope is nb.compile_kernel(kernel)
@@ -258,7 +258,7 @@ _SCRIPT = textwrap.dedent(
     exp.integration.method = "Euler"
     trace = nb.simulate(make_plan(exp))
     scope = nb.compile_kernel(make_plan(exp).kernel)
-    stats = scope["integrate_serial"].stats  # one member
+    stats = scope["_integrate_serial"].stats  # one member
     print(scope["__file__"], sum(stats.cache_hits.values()), float(trace[-1, 0, 0, 0]))
     """
 )

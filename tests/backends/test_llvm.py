@@ -239,7 +239,7 @@ def test_an_expression_outside_the_kernel_language_is_named():
     module = ir.Module()
     fn = ir.Function(module, ir.FunctionType(F64, [F64, F64]), "f")
     builder = ir.IRBuilder(fn.append_basic_block())
-    emit = _Expressions(module, builder, {}, vector=False)
+    emit = _Expressions(module, builder, {})
     env = dict(zip(("a", "b"), fn.args, strict=True))
     assert emit.emit(ast.parse("where(a < b, a % b, -a)", mode="eval").body, env).type == F64
     for text in ("a @ b", "a < b < 1", "hypot(a, b)", "'text'"):

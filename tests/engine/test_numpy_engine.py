@@ -272,7 +272,7 @@ def test_second_run_with_new_values_does_not_compile_again(spring):
     exp.run("numba")
     assert program_of(exp) is program  # not lowered again either
     assert len(nb._CACHE) == compiled
-    integrate = nb.compile_kernel(make_plan(exp).kernel)["integrate_serial"]
+    integrate = nb.compile_kernel(make_plan(exp).kernel)["_integrate_serial"]
     assert len(integrate.signatures) == 1
 
 

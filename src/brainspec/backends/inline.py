@@ -57,10 +57,11 @@ class _Renamed(ast.NodeTransformer):
 
 
 def inlined_statements(
-    source: str, function: str, arguments: list[str], results: list[str]
+    source: str, function: str, arguments: list[str], results: list[str], prefix: str = "_i"
 ) -> list[ast.stmt]:
     """The statements (ast) of ``results = function(*arguments)`` written out, for the functions
-    of ``source`` (see the module docstring)."""
+    of ``source`` (see the module docstring); the locals are named ``<prefix><n>_<name>`` (a
+    prefix of its own for each call written out into one function)."""
     functions = {
         node.name: node for node in ast.parse(source).body if isinstance(node, ast.FunctionDef)
     }
@@ -68,14 +69,14 @@ def inlined_statements(
 
     def expand(name: str, values: list[ast.expr], targets: list[str]) -> list[ast.stmt]:
         fn = functions[name]
-        prefix = f"_i{next(fresh)}_"
+        local_prefix = f"{prefix}{next(fresh)}_"
         local = [a.arg for a in fn.args.args]
         local += [
             n.id for n in ast.walk(fn) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)
         ]
-        rename = _Renamed({n: prefix + n for n in local})
+        rename = _Renamed({n: local_prefix + n for n in local})
         out: list[ast.stmt] = [
-            ast.Assign([ast.Name(prefix + a.arg, ast.Store())], value, lineno=0)
+            ast.Assign([ast.Name(local_prefix + a.arg, ast.Store())], value, lineno=0)
             for a, value in zip(fn.args.args, values, strict=True)
         ]
         for node in fn.body:
@@ -95,7 +96,7 @@ def inlined_statements(
                 out += expand(
                     node.value.func.id,
                     [rename(a) for a in node.value.args],
-                    [prefix + n.id for n in names],
+                    [local_prefix + n.id for n in names],
                 )
             else:
                 out.append(rename(node))
@@ -105,6 +106,9 @@ def inlined_statements(
     return expand(function, values, results)
 
 
-def inlined_call(source: str, function: str, arguments: list[str], results: list[str]) -> list[str]:
+def inlined_call(
+    source: str, function: str, arguments: list[str], results: list[str], prefix: str = "_i"
+) -> list[str]:
     """:func:`inlined_statements` as lines of Python source."""
-    return [ast.unparse(s) for s in inlined_statements(source, function, arguments, results)]
+    statements = inlined_statements(source, function, arguments, results, prefix)
+    return [ast.unparse(s) for s in statements]

@@ -32,6 +32,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from brainspec.backends.array_network import ArrayOps, NetworkStep, initial_history
 from brainspec.lower.kernel import KernelSpec, kernel_source
 from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
@@ -137,50 +138,47 @@ def scan_function(kernel: KernelSpec) -> Callable:
     return _JITTED[kernel.key]
 
 
+def _set_history(H, pos, values):
+    import jax.numpy as jnp
+
+    return H.at[pos].set(jnp.stack(values))
+
+
 def _network_scan(kernel: KernelSpec) -> Callable:
-    """``scan_network``: like ``scan_chunk`` with the coupling computed from a history ring
-    buffer ``H`` (horizon, n_history, nodes, batch) once per step, and the stimuli added."""
+    """``scan_network``: like ``scan_chunk`` with the network inputs of
+    :mod:`~brainspec.backends.array_network` computed once per step, the history ring buffer
+    ``H`` (horizon, n_history, nodes, batch) carried through the scan."""
     import jax
     import jax.numpy as jnp
 
     scope = compile_kernel(kernel)
-    cp, stimuli = kernel.coupling, kernel.stimuli
-    rows = cp.history_states if cp is not None else ()
-    nodes_arg = cp is not None and "N" not in cp.parameters
 
     def scan_network(X, P, C, W, H, n0, dt, net, record=True):
         n_nodes = X.shape[1]
-        horizon = H.shape[0]
-        members = jnp.arange(X.shape[2])[None, :]
-        cparams = [c[None, :] for c in net["coupling_params"]]
+
+        def sum_into_targets(value):
+            weighted = net["weights"][:, None] * value
+            return jax.ops.segment_sum(weighted, net["targets"], num_segments=n_nodes)
+
+        network = NetworkStep.of(
+            ArrayOps(jnp.broadcast_to, _set_history, sum_into_targets),
+            kernel,
+            scope,
+            targets=net["targets"],
+            sources=net["sources"],
+            delays=net["delays"],
+            coupling_params=net["coupling_params"],
+            stimulus_params=net["stimulus_params"],
+            stimulus_weights=net["stimulus_weights"],
+            n_nodes=n_nodes,
+            horizon=H.shape[0],
+        )
 
         def body(carry, xs):
             state, hist = carry
             n, w = xs
             t = n * dt
-            if rows:
-                hist = hist.at[n % horizon].set(jnp.stack([state[s] for s in rows]))
-            inputs = list(C)
-            if cp is not None:
-                past = (n - net["delays"]) % horizon
-                for term, target in zip(cp.terms, cp.targets, strict=True):
-                    args = [
-                        state[s][net["targets"]]
-                        if side == "i"
-                        else hist[past, rows.index(s), net["sources"][:, None], members]
-                        for s, side in term
-                    ]
-                    value = jnp.broadcast_to(scope["coupling_pre"](*args, *cparams), args[0].shape)
-                    gx = jax.ops.segment_sum(
-                        net["weights"][:, None] * value, net["targets"], num_segments=n_nodes
-                    )
-                    extra = [float(n_nodes)] if nodes_arg else []
-                    inputs[target] = inputs[target] + scope["coupling_post"](gx, *cparams, *extra)
-            for k, stim in enumerate(stimuli):
-                value = scope[f"stimulus_{k}"](t, *(p[None, :] for p in net["stimulus_params"][k]))
-                inputs[stim.target] = (
-                    inputs[stim.target] + value * net["stimulus_weights"][k][:, None]
-                )
+            inputs, hist = network.inputs(state, hist, n, t, C)
             nxt = scope["step"](*state, *P, *inputs, t, dt, *w)
             nxt = tuple(jnp.broadcast_to(jnp.asarray(v, X.dtype), X.shape[1:]) for v in nxt)
             return (nxt, hist), (jnp.stack(nxt) if record else None)
@@ -225,11 +223,7 @@ def _simulate_network(plan: RunPlan) -> np.ndarray:
     if key not in _JITTED:
         _JITTED[key] = _network_scan(plan.kernel)
     scan = _JITTED[key]
-    cp = plan.kernel.coupling
-    rows = cp.history_states if cp is not None else ()
-    H0 = np.empty((plan.network.horizon, max(len(rows), 1), *plan.batch_shape))
-    for r, s in enumerate(rows):
-        H0[:, r] = plan.x0[s][None]  # history before 0: the initial state
+    H0 = initial_history(plan)
     net = {}
 
     def start_state(jnp):

@@ -47,14 +47,14 @@ from llvmlite import binding as llvm
 
 from brainspec.backends import members as members_
 from brainspec.backends.diskcache import MAGIC, backend_dir, read_sealed, write_sealed
-from brainspec.backends.llvm_source import BLOCK, LIBM, render_module
-from brainspec.backends.members import STATISTICS
+from brainspec.backends.llvm_source import LIBM, render_module
+from brainspec.backends.loops import BLOCK, ENTRY_POINTS, STATISTICS, Driver, driver
 from brainspec.errors import SpecError
 from brainspec.lower.kernel import KernelSpec
 from brainspec.lower.plan import RunPlan
 
-__all__ = ["BLOCK", "ENTRY_POINTS", "NAME", "SERIAL_BELOW", "compile_kernel", "render_source",
-           "simulate", "simulate_stats"]  # fmt: skip
+__all__ = ["BLOCK", "NAME", "SERIAL_BELOW", "compile_kernel", "render_source", "simulate",
+           "simulate_stats"]  # fmt: skip
 
 NAME = "llvm"
 #: batches of fewer members run ``integrate_serial`` (a block would be mostly padding)
@@ -102,16 +102,6 @@ def _target_machine():
     )
 
 
-_DRIVER_TYPE = ctypes.CFUNCTYPE(
-    None, *[ctypes.c_void_p] * 5, ctypes.c_int64, ctypes.c_double,
-    *[ctypes.c_int64] * 3, *[ctypes.c_void_p] * 2, ctypes.c_int64, ctypes.c_int64,
-)  # fmt: skip
-_NETWORK_TYPE = ctypes.CFUNCTYPE(
-    None, *[ctypes.c_void_p] * 13, *[ctypes.c_int64] * 3, ctypes.c_double,
-    *[ctypes.c_int64] * 5,
-)  # fmt: skip
-
-
 def _object_path(module_text: str, machine) -> Path:
     """The disk cache's file for the machine code of ``module_text`` on ``machine``: keyed by
     the IR, the LLVM version, the CPU and its features, the pipeline below and the seal's format."""
@@ -127,10 +117,10 @@ def _object_path(module_text: str, machine) -> Path:
 _PIPELINE = {"speed_level": 3, "loop_vectorization": True, "slp_vectorization": True}
 
 
-def _compile(module_text: str, driver: str):
-    """The driver ``driver`` of the IR ``module_text``, optimised and compiled (or its machine
-    code loaded from the disk cache), as a ctypes function (ctypes releases the GIL while it
-    runs)."""
+def _compile(module_text: str, driver: Driver):
+    """The ``driver`` of the IR ``module_text``, optimised and compiled (or its machine code
+    loaded from the disk cache), as a ctypes function of the arguments the driver lists, then
+    its sizes (ctypes releases the GIL while it runs)."""
     machine = _target_machine()
     module = llvm.parse_assembly(module_text)
     module.triple, module.data_layout = machine.triple, str(machine.target_data)
@@ -151,8 +141,11 @@ def _compile(module_text: str, driver: str):
 
     engine.set_object_cache(notify_func=store, getbuffer_func=lambda _module: cached)
     engine.finalize_object()
-    kind = _NETWORK_TYPE if driver == "integrate_network" else _DRIVER_TYPE
-    function = kind(engine.get_function_address(driver))
+    scalars = [ctypes.c_double if kind == "f64" else ctypes.c_int64 for _, kind in driver.scalars]
+    signature = (
+        [ctypes.c_void_p] * len(driver.arrays) + scalars + [ctypes.c_int64] * len(driver.sizes)
+    )
+    function = ctypes.CFUNCTYPE(None, *signature)(engine.get_function_address(driver.name))
     function.engine = engine  # the machine code lives as long as its engine
     function.module = module  # its IR (optimised, unless the code came from the disk cache)
     function.from_disk = cached is not None
@@ -168,21 +161,26 @@ def _pointer(array: np.ndarray) -> int | None:
     return array.ctypes.data if array.size else None
 
 
-_NONE = np.zeros(0, dtype=np.int64)
+def _caller(driver: Driver, function):
+    """``function`` called with numpy arrays, as the ``driver`` lists its arguments: each array
+    as its checked address, then the sizes read from the arrays' shapes."""
+    n_arrays = len(driver.arrays)
+    sizes = [([a.name for a in driver.arrays].index(array), axis)
+             for _, array, axis in driver.sizes]  # fmt: skip
 
-#: entry point (see :mod:`brainspec.backends.members`) -> the driver it calls
-ENTRY_POINTS = {
-    "integrate_serial": "integrate_serial",
-    "integrate": "integrate_block",
-    "integrate_stats": "stats_block",
-    "integrate_network": "integrate_network",
-}
+    def call(*args):
+        arrays = args[:n_arrays]
+        function(*map(_pointer, arrays), *args[n_arrays:],
+                 *(arrays[i].shape[axis] for i, axis in sizes))  # fmt: skip
+
+    call.driver = function
+    return call
 
 
 class _Kernel(dict):
-    """The entry points of one kernel (:data:`ENTRY_POINTS`: ``integrate_serial``,
-    ``integrate``, ``integrate_stats``, ``integrate_network``), each compiled on its first use
-    (a model compiles only the drivers its runs need)."""
+    """The entry points of one kernel (``integrate_serial``, ``integrate``,
+    ``integrate_stats``, ``integrate_network``: :data:`~brainspec.backends.loops.ENTRY_POINTS`),
+    each compiled on its first use (a model compiles only the drivers its runs need)."""
 
     def __init__(self, kernel: KernelSpec, statistics: tuple[str, ...]):
         super().__init__()
@@ -191,41 +189,12 @@ class _Kernel(dict):
     def __missing__(self, name: str):
         if name not in ENTRY_POINTS:
             raise KeyError(f"{name!r}; the llvm backend's entry points are {list(ENTRY_POINTS)}")
-        driver = ENTRY_POINTS[name]
+        spec = driver(self.kernel, ENTRY_POINTS[name], self.statistics)
         with _LOCK:
-            text = render_source(self.kernel, (driver,), self.statistics)
-            function = _compile(text, driver)
-
-        def call(X, P, C, W, dt, start, count, n_transient, out, F=_NONE, G=_NONE, b0=0, b1=0):
-            function(_pointer(X), _pointer(P), _pointer(C), _pointer(W), _pointer(out),
-                     X.shape[1], dt, start, count, n_transient, _pointer(F), _pointer(G), b0, b1)  # fmt: skip
-
-        if driver == "integrate_network":
-
-            def entry(X, P, C, W, H, dt, start, count, n_transient, out, *edges):
-                pointers = [_pointer(a) for a in (X, P, C, W, H, out, *edges)]
-                nodes, batch, horizon = X.shape[1], X.shape[2], H.shape[3]
-                members_.run_blocks(
-                    lambda b0, b1: function(*pointers, nodes, batch, horizon, dt, start, count,
-                                            n_transient, b0, b1),
-                    batch, block=1, threads=members_.worker_threads(),
-                )  # fmt: skip
-
-        elif driver == "integrate_serial":
-
-            def entry(X, P, C, W, dt, start, count, n_transient, out):
-                call(X, P, C, W, dt, start, count, n_transient, out, b1=X.shape[1])
-
-        else:
-
-            def entry(X, P, C, W, dt, start, count, n_transient, *out):
-                members_.run_blocks(
-                    lambda b0, b1: call(X, P, C, W, dt, start, count, n_transient, *out,
-                                        b0=b0, b1=b1),
-                    X.shape[1], block=BLOCK, threads=members_.worker_threads(),
-                )  # fmt: skip
-
-        entry.driver = function
+            text = render_source(self.kernel, (spec.name,), self.statistics)
+            call = _caller(spec, _compile(text, spec))
+        entry = members_.entry_point(name, call)
+        entry.driver = call.driver
         self[name] = entry
         return entry
 

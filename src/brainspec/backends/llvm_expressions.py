@@ -58,11 +58,12 @@ class _Expressions:
     Values are ``double`` or, for comparisons and logic, ``i1``; each is converted where the
     other is needed (``True`` is 1.0; a number is true when it is not 0, nan included).
     ``functions`` maps user function names to their (arguments, body expression); their calls
-    are written out. With ``vector``, ``exp`` is the branch-free ``_vexp``.
+    are written out. ``_vexp`` is the branch-free ``exp`` (:func:`_define_vexp`, defined on
+    first use), which the drivers call in loops that should vectorise.
     """
 
-    def __init__(self, module: ir.Module, builder: ir.IRBuilder, functions: dict, vector: bool):
-        self.module, self.b, self.functions, self.vector = module, builder, functions, vector
+    def __init__(self, module: ir.Module, builder: ir.IRBuilder, functions: dict):
+        self.module, self.b, self.functions = module, builder, functions
 
     def number(self, value):
         return self.b.uitofp(value, F64) if value.type == I1 else value
@@ -85,11 +86,9 @@ class _Expressions:
                 return env[node.id]
             if node.id in ("pi", "nan"):
                 return _f(math.pi if node.id == "pi" else math.nan)
-        elif isinstance(node, ast.BinOp) and type(node.op) in _ARITHMETIC:
-            left, right = (self.number(self.emit(n, env)) for n in (node.left, node.right))
-            return getattr(b, _ARITHMETIC[type(node.op)])(left, right)
-        elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod):  # Python's: floored
-            return self._mod(*(self.number(self.emit(n, env)) for n in (node.left, node.right)))
+        elif isinstance(node, ast.BinOp) and isinstance(node.op, (*_ARITHMETIC, ast.Mod)):
+            left, right = (self.emit(n, env) for n in (node.left, node.right))
+            return self.arithmetic(node.op, left, right)
         elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
             return self._power(self.number(self.emit(node.left, env)), node.right, env)
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
@@ -99,11 +98,10 @@ class _Expressions:
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
             return b.not_(self.truth(self.emit(node.operand, env)))
         elif isinstance(node, ast.Compare) and len(node.ops) == 1:
-            left, right = (self.number(self.emit(n, env)) for n in (node.left, node.comparators[0]))
-            if isinstance(node.ops[0], ast.NotEq):
-                return b.fcmp_unordered("!=", left, right)
-            if type(node.ops[0]) in _COMPARISONS:
-                return b.fcmp_ordered(_COMPARISONS[type(node.ops[0])], left, right)
+            left, right = (self.emit(n, env) for n in (node.left, node.comparators[0]))
+            value = self.comparison(node.ops[0], left, right)
+            if value is not None:
+                return value
         elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and not node.keywords:
             args = [self.emit(a, env) for a in node.args]
             if node.func.id in self.functions:
@@ -116,6 +114,22 @@ class _Expressions:
             f"the llvm backend cannot compile '{ast.unparse(node)}'",
             hint="run this model with backend='numba' or 'numpy'",
         )
+
+    def arithmetic(self, op: ast.operator, left, right):
+        """``left op right`` (``+ - * /`` or ``%``, Python's floored remainder) on doubles."""
+        left, right = self.number(left), self.number(right)
+        if isinstance(op, ast.Mod):
+            return self._mod(left, right)
+        return getattr(self.b, _ARITHMETIC[type(op)])(left, right)
+
+    def comparison(self, op: ast.cmpop, left, right):
+        """``left op right`` on doubles (``None`` for an operator it does not have)."""
+        left, right = self.number(left), self.number(right)
+        if isinstance(op, ast.NotEq):
+            return self.b.fcmp_unordered("!=", left, right)
+        if type(op) in _COMPARISONS:
+            return self.b.fcmp_ordered(_COMPARISONS[type(op)], left, right)
+        return None
 
     def _power(self, base, exponent: ast.expr, env: dict):
         """``base ** exponent``: a product for the integer constants numpy squares, ``powi``
@@ -144,7 +158,11 @@ class _Expressions:
             return b.not_(self.truth(args[0]))
         x = [self.number(a) for a in args]
         if name == "exp":
-            return self.call("_vexp" if self.vector else "llvm.exp.f64", *x)
+            return self.call("llvm.exp.f64", *x)
+        if name == "_vexp":
+            if name not in self.module.globals:
+                _define_vexp(self.module)
+            return self.call(name, *x)
         if name in _INTRINSICS:
             return self.call(_INTRINSICS[name], *x)
         if name in _LIBM_CALLS:

@@ -1,33 +1,22 @@
-"""The LLVM IR of the llvm backend: the generated kernel source compiled to drivers.
+"""The LLVM printer of the drivers: the module the llvm backend compiles.
 
-:func:`render_module` turns the kernel source of :mod:`brainspec.lower.kernel` (the text
-every backend runs) into one LLVM module. The step is written out
-(:func:`~brainspec.backends.inline.inlined_statements`) and each of its statements, a small
-subset of Python (arithmetic, comparisons, calls of the backend namespace and of user
-functions), becomes straight-line IR; no Python type inference is involved, which is why this
-backend compiles in tens of milliseconds where numba takes about a second.
+:func:`render_module` translates the drivers of :mod:`brainspec.backends.loops` (described
+once, as a small subset of Python) into one LLVM module; the kernel's step is already written
+out in them, and each of its expressions becomes straight-line IR
+(:mod:`brainspec.backends.llvm_expressions`). No Python type inference is involved: a value is
+a ``double``, an ``i64`` (integer constants, sizes, loop counters, integer arrays and what is
+computed from them alone) or an ``i1`` (comparisons), which is why this backend compiles in
+tens of milliseconds where numba takes about a second.
 
-The module defines the drivers of :mod:`brainspec.backends.members`: ``integrate_network``
-(:func:`_network_driver`) for networks, and three with one signature for the rest::
-
-    void integrate_serial / integrate_block / stats_block(
-        double* X, double* P, double* C, double* W, double* out_or_S, i64 M, double dt,
-        i64 start, i64 count, i64 n_transient, i64* F, i64* G, i64 b0, i64 b1)
-
-``integrate_serial`` steps members ``b0 .. b1 - 1`` one at a time with libm's ``exp``;
-``integrate_block`` and ``stats_block`` step blocks ``b0 .. b1 - 1`` of :data:`BLOCK` members,
-members innermost in a local array of rows (``Z[row * BLOCK + j]``: states, parameters,
-inputs, noise increments, and for statistics Welford's mean and M2, min, max, the first
-non-finite step and its state), calling the branch-free exp
-(:func:`~brainspec.backends.llvm_expressions._define_vexp`, the same arithmetic as
-:func:`brainspec.backends.numba.vexp`) so that LLVM vectorises the loop over a block's
-members. The last block is padded with copies of its last member, never written out.
-
-This module builds the drivers; the IR of each expression of the step comes from
-:mod:`brainspec.backends.llvm_expressions`.
+A driver becomes ``void <name>(<array pointers>, <scalars>, <sizes>)``: the arguments as
+:class:`~brainspec.backends.loops.Driver` lists them, then its sizes (``i64``). Arrays are
+C-contiguous, indexed by their declared shapes; a name assigned once is an SSA value, one
+assigned again a stack slot (promoted to registers by LLVM); ``for ... in range`` is a loop
+with a counter, ``zeros``/``empty`` a local array on the stack.
 
 Semantics are numpy's: IEEE division (inf and nan, no exceptions), ``minimum``/``maximum``
-propagate nan, ``mod`` is the floored remainder, ``sign``/``heaviside`` give nan for nan.
+propagate nan, ``mod`` is the floored remainder, ``sign``/``heaviside`` give nan for nan;
+integer ``%`` and ``//`` are Python's.
 
 Examples
 --------
@@ -45,29 +34,28 @@ from __future__ import annotations
 import ast
 import contextlib
 import math
+from collections import Counter
 
 from llvmlite import ir
 
-from brainspec.backends.inline import inlined_statements
 from brainspec.backends.llvm_expressions import (
     F64,
     I64,
     LIBM,
-    _define_vexp,
     _Expressions,
     _f,
     _i,
 )
-from brainspec.backends.members import STATISTICS
-from brainspec.errors import refuse_deep_nesting
+from brainspec.backends.loops import DRIVERS, STATISTICS, Driver, driver
+from brainspec.errors import SpecError, refuse_deep_nesting
 from brainspec.lower.kernel import KernelSpec, kernel_source
 
-__all__ = ["BLOCK", "DRIVERS", "LIBM", "render_module"]
+__all__ = ["DRIVERS", "LIBM", "render_module"]
 
-#: members per block of the block drivers (a multiple of every SIMD width)
-BLOCK = 64
-#: the drivers a module can define
-DRIVERS = ("integrate_serial", "integrate_block", "stats_block", "integrate_network")
+_TYPES = {"f64": F64, "i64": I64}
+_INTEGER = {ast.Add: "add", ast.Sub: "sub", ast.Mult: "mul"}
+_BUILTINS = ("float", "int", "abs", "min", "max")
+_ICMP = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!="}
 
 
 @contextlib.contextmanager
@@ -98,248 +86,211 @@ def _user_functions(source: str) -> dict:
     }
 
 
-def _driver(module, name, kernel: KernelSpec, source: str, lanes: int, kept) -> None:
-    """Define the driver ``name`` (see the module docstring): ``lanes`` members per block
-    (1: ``integrate_serial``), running statistics ``kept`` (``None``: record the trace)."""
-    prog = kernel.program
-    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
-    n_w = len(kernel.noise_states)
-    w0 = n + n_p + n_c  # first noise row
-    a0 = w0 + n_w  # with statistics: mean rows, then M2, min, max; then F and G
-    f0 = a0 + 4 * n
-    stats = kept is not None
-    n_rows = f0 + 2 if stats else a0
-    ptr, iptr = F64.as_pointer(), I64.as_pointer()
-    signature = [ptr] * 5 + [I64, F64, I64, I64, I64, iptr, iptr, I64, I64]
-    fn = ir.Function(module, ir.FunctionType(ir.VoidType(), signature), name)
-    X, P, C, W, out, M, dt, start, count, n_transient, Fp, Gp, b0, b1 = fn.args
-    for arg in (X, P, C, W, out, Fp, Gp):
-        arg.add_attribute("noalias")
-    b = ir.IRBuilder(fn.append_basic_block("entry"))
-    Z = b.alloca(F64, size=n_rows * lanes, name="Z")
-    with _loop(b, _i(0), _i(n_rows * lanes)) as r:  # zeros: padded lanes get no noise rows
-        b.store(_f(0.0), b.gep(Z, [r]))
-    emit = _Expressions(module, b, _user_functions(source), vector=lanes > 1)
-    arguments = [f"_z{r}" for r in range(w0)] + ["_t", "_dt"] + [f"_z{w0 + q}" for q in range(n_w)]
-    step = inlined_statements(source, "step", arguments, [f"_r{q}" for q in range(n)])
-
-    def z(row: int, j):
-        return b.gep(Z, [b.add(_i(row * lanes), j)])
-
-    def at(array, row, m):  # array[row, m] of an (rows, M) array
-        return b.gep(array, [b.add(b.mul(row if isinstance(row, ir.Value) else _i(row), M), m)])
-
-    def record_step(j, k):
-        """The statistics of lane ``j`` after recorded step ``k``."""
-        w = b.fdiv(_f(1.0), b.sitofp(b.add(k, _i(1)), F64))
-        for q in range(n):
-            x = b.load(z(q, j))
-            if "mean" in kept:
-                mean = b.load(z(a0 + q, j))
-                d = b.fsub(x, mean)
-                avg = b.fadd(mean, b.fmul(d, w))
-                b.store(avg, z(a0 + q, j))
-                if "m2" in kept:
-                    m2 = z(a0 + n + q, j)
-                    b.store(b.fadd(b.load(m2), b.fmul(d, b.fsub(x, avg))), m2)
-            for stat, row, op in (("min", a0 + 2 * n + q, "<"), ("max", a0 + 3 * n + q, ">")):
-                if stat in kept:
-                    v = b.load(z(row, j))
-                    b.store(b.select(b.fcmp_ordered(op, x, v), x, v), z(row, j))
-            finite = b.fcmp_ordered("<", emit.call("llvm.fabs.f64", x), _f(math.inf))
-            f = b.select(finite, _f(math.inf), b.sitofp(k, F64))
-            first = b.load(z(f0, j))
-            earlier = b.fcmp_ordered("<", f, first)
-            b.store(b.select(earlier, _f(float(q)), b.load(z(f0 + 1, j))), z(f0 + 1, j))
-            b.store(b.select(earlier, f, first), z(f0, j))
-
-    with _loop(b, b0, b1) as block:
-        m0 = b.mul(block, _i(lanes))
-        left = b.sub(M, m0)
-        nj = b.select(b.icmp_signed("<", left, _i(lanes)), left, _i(lanes))
-        with _loop(b, _i(0), _i(lanes)) as j:  # load the block (padded with its last member)
-            m = b.add(m0, b.select(b.icmp_signed("<", j, nj), j, b.sub(nj, _i(1))))
-            for array, first, rows in ((X, 0, n), (P, n, n_p), (C, n + n_p, n_c)):
-                for r in range(rows):
-                    b.store(b.load(at(array, r, m)), z(first + r, j))
-            if stats:
-                for r in range(4 * n):
-                    b.store(b.load(at(out, r, m)), z(a0 + r, j))
-                bad = b.load(b.gep(Fp, [m]))
-                seen = b.select(b.icmp_signed(">=", bad, _i(0)), b.sitofp(bad, F64), _f(math.inf))
-                b.store(seen, z(f0, j))
-                b.store(b.sitofp(b.load(b.gep(Gp, [m])), F64), z(f0 + 1, j))
-        with _loop(b, _i(0), count) as i:
-            step_n = b.add(start, i)
-            t = b.fmul(b.sitofp(step_n, F64), dt)
-            k = b.sub(step_n, n_transient)
-            for q in range(n_w):
-                with _loop(b, _i(0), nj) as j:
-                    row = b.add(b.mul(i, _i(n_w)), _i(q))
-                    b.store(b.load(at(W, row, b.add(m0, j))), z(w0 + q, j))
-            with _loop(b, _i(0), _i(lanes)) as j:  # the step of every member of the block
-                env = {f"_z{r}": b.load(z(r, j)) for r in range(a0)} | {"_t": t, "_dt": dt}
-                for statement in step:
-                    (target,) = statement.targets
-                    env[target.id] = emit.emit(statement.value, env)
-                for q in range(n):
-                    b.store(emit.number(env[f"_r{q}"]), z(q, j))
-            with b.if_then(b.icmp_signed(">=", k, _i(0))):
-                if stats:
-                    with _loop(b, _i(0), _i(lanes)) as j:
-                        record_step(j, k)
-                else:
-                    with _loop(b, _i(0), nj) as j:
-                        for q in range(n):
-                            row = b.add(b.mul(k, _i(n)), _i(q))
-                            b.store(b.load(z(q, j)), at(out, row, b.add(m0, j)))
-        with _loop(b, _i(0), nj) as j:  # write the block back
-            m = b.add(m0, j)
-            for q in range(n):
-                b.store(b.load(z(q, j)), at(X, q, m))
-            if stats:
-                for r in range(4 * n):
-                    b.store(b.load(z(a0 + r, j)), at(out, r, m))
-                bad = b.load(z(f0, j))
-                kept_bad = b.fcmp_ordered("<", bad, _f(math.inf))
-                b.store(b.select(kept_bad, b.fptosi(bad, I64), _i(-1)), b.gep(Fp, [m]))
-                b.store(b.fptosi(b.load(z(f0 + 1, j)), I64), b.gep(Gp, [m]))
-    b.ret_void()
+def _assigned_again(tree: ast.AST) -> set[str]:
+    """The names a function body assigns more than once (or augments): they need a slot."""
+    counts = Counter()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign):
+            counts.update(t.id for t in node.targets if isinstance(t, ast.Name))
+        elif isinstance(node, ast.AugAssign) and isinstance(node.target, ast.Name):
+            counts[node.target.id] += 2
+    return {name for name, count in counts.items() if count > 1}
 
 
-def _python_mod(b: ir.IRBuilder, a, n):
-    """``a % n`` for integers as Python has it (never negative for ``n > 0``)."""
-    r = b.srem(a, n)
-    return b.select(b.icmp_signed("<", r, _i(0)), b.add(r, n), r)
+class _Translator(_Expressions):
+    """Emits one :class:`~brainspec.backends.loops.Driver` as an LLVM function."""
 
+    def __init__(self, module: ir.Module, spec: Driver, functions: dict):
+        arrays, scalars = spec.arrays, spec.scalars
+        signature = [F64.as_pointer() if a.dtype == "f64" else I64.as_pointer() for a in arrays]
+        signature += [_TYPES[kind] for _, kind in scalars] + [I64] * len(spec.sizes)
+        fn = ir.Function(module, ir.FunctionType(ir.VoidType(), signature), spec.name)
+        entry = fn.append_basic_block("entry")
+        super().__init__(module, ir.IRBuilder(fn.append_basic_block("body")), functions)
+        self.slots_at = ir.IRBuilder(entry)  # stack slots go to the entry block
+        names = [a.name for a in arrays] + [n for n, _ in scalars] + [n for n, *_ in spec.sizes]
+        self.values = dict(zip(names, fn.args, strict=True))
+        for array in arrays:
+            self.values[array.name].add_attribute("noalias")
+        self.arrays = {a.name: (a.dtype, a.shape) for a in arrays}
+        tree = ast.parse(f"def {spec.name}():\n{spec.body}")
+        self.again = _assigned_again(tree)
+        self.slots: dict[str, ir.AllocaInstr] = {}
+        self.statements(tree.body[0].body)
+        self.b.ret_void()
+        self.slots_at.branch(fn.blocks[1])
 
-def _network_driver(module, kernel: KernelSpec, source: str) -> None:
-    """Define ``integrate_network`` (see :mod:`brainspec.backends.members` for its arrays):
-    members ``b0 .. b1 - 1`` one after the other, every node stepped at every step, with the
-    coupling from the history ring buffer (computed once per step and held over the stages)
-    and the stimuli added to the inputs."""
-    prog, cp = kernel.program, kernel.coupling
-    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
-    n_w = len(kernel.noise_states)
-    rows = cp.history_states if cp is not None else ()
-    n_h = max(len(rows), 1)
-    ptr, iptr = F64.as_pointer(), I64.as_pointer()
-    signature = [ptr] * 6 + [iptr, ptr, iptr, iptr, ptr, ptr, ptr] + [I64] * 3 + [F64]
-    signature += [I64] * 5
-    fn = ir.Function(module, ir.FunctionType(ir.VoidType(), signature), "integrate_network")
-    (X, P, C, W, H, out, sources, weights, delays, indptr, CP, SP, SW,
-     N, B, L, dt, start, count, n_transient, b0, b1) = fn.args  # fmt: skip
-    for arg in fn.args[:13]:
-        arg.add_attribute("noalias")
-    b = ir.IRBuilder(fn.append_basic_block("entry"))
-    local_x = b.alloca(F64, size=b.mul(N, _i(n)), name="X_local")
-    local_y = b.alloca(F64, size=b.mul(N, _i(n)), name="Y_local")
-    local_c = b.alloca(F64, size=b.mul(N, _i(max(n_c, 1))), name="C_local")
-    acc = b.alloca(F64, name="acc")
-    functions = _user_functions(source)
-    emit = _Expressions(module, b, functions, vector=False)
-    arguments = [f"_z{r}" for r in range(n + n_p + n_c)] + ["_t", "_dt"]
-    arguments += [f"_w{q}" for q in range(n_w)]
-    step = inlined_statements(source, "step", arguments, [f"_r{q}" for q in range(n)])
-    n_f = b.sitofp(N, F64)
+    # -- values -----------------------------------------------------------------------------
+    def number(self, value):
+        if isinstance(value, ir.Constant) and value.type == I64:
+            return _f(float(value.constant))
+        if value.type == I64:
+            return self.b.sitofp(value, F64)
+        return super().number(value)
 
-    def flat(*index_and_sizes):
-        """The flat index of ``(i0, i1, ...)`` in an array of sizes ``(_, s1, s2, ...)``."""
-        (index, *rest) = index_and_sizes
-        for i, size in zip(rest[::2], rest[1::2], strict=True):
-            index = b.add(b.mul(index, size if isinstance(size, ir.Value) else _i(size)),
-                          i if isinstance(i, ir.Value) else _i(i))  # fmt: skip
-        return index
+    def emit(self, node: ast.expr, env=None):
+        b = self.b
+        if isinstance(node, ast.Constant) and type(node.value) is int:
+            return _i(node.value)
+        if isinstance(node, ast.Name) and not (env and node.id in env):
+            if node.id in self.slots:
+                return b.load(self.slots[node.id])
+            if node.id in self.values:
+                return self.values[node.id]
+            if node.id == "inf":
+                return _f(math.inf)
+        if isinstance(node, ast.Subscript):
+            return b.load(self.element(node))
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            value = self.emit(node.operand, env)
+            if value.type == I64:
+                return _i(-value.constant) if isinstance(value, ir.Constant) else b.neg(value)
+            return b.fneg(self.number(value))
+        if isinstance(node, ast.IfExp):
+            test, yes, no = (self.emit(n, env) for n in (node.test, node.body, node.orelse))
+            if yes.type != no.type:
+                yes, no = self.number(yes), self.number(no)
+            return b.select(self.truth(test), yes, no)
+        if isinstance(node, ast.Call) and getattr(node.func, "id", None) in _BUILTINS:
+            return self.builtin(node.func.id, [self.emit(a, env) for a in node.args])
+        return super().emit(node, env or {})
 
-    def per_node(array, row, node, member):  # array[row, node, member] of (rows, N, B)
-        return b.gep(array, [flat(_i(row), node, N, member, B)])
+    def arithmetic(self, op: ast.operator, left, right):
+        """``left op right``; on two ``i64`` values as Python has it (``/`` gives a double,
+        ``%`` is floored)."""
+        if not left.type == right.type == I64:
+            return super().arithmetic(op, left, right)
+        b = self.b
+        if type(op) in _INTEGER:
+            return getattr(b, _INTEGER[type(op)])(left, right)
+        if isinstance(op, ast.Div):
+            return b.fdiv(self.number(left), self.number(right))
+        r = b.srem(left, right)  # % : the remainder with the divisor's sign
+        differ = b.xor(b.icmp_signed("<", r, _i(0)), b.icmp_signed("<", right, _i(0)))
+        return b.select(b.and_(b.icmp_signed("!=", r, _i(0)), differ), b.add(r, right), r)
 
-    def local(array, row, node):  # (rows, N) of one member
-        return b.gep(array, [flat(_i(row), node, N)])
+    def comparison(self, op: ast.cmpop, left, right):
+        if left.type == right.type == I64 and type(op) in _ICMP:
+            return self.b.icmp_signed(_ICMP[type(op)], left, right)
+        return super().comparison(op, left, right)
 
-    def call(name: str, values: list):
-        names, body = functions[name]
-        return emit.emit(body, dict(zip(names, map(emit.number, values), strict=True)))
+    def builtin(self, name: str, values: list):
+        """Python's ``float``, ``int``, ``abs``, ``min`` and ``max`` of the ``values``."""
+        b = self.b
+        if name == "float":
+            return self.number(values[0])
+        if name == "int":
+            (v,) = values
+            return v if v.type == I64 else b.fptosi(self.number(v), I64)
+        if name == "abs":
+            return self.call("llvm.fabs.f64", self.number(values[0]))
+        a, c = values  # min and max: the first unless the second is beyond it
+        if a.type == c.type == I64:
+            return b.select(b.icmp_signed("<" if name == "min" else ">", c, a), c, a)
+        a, c = self.number(a), self.number(c)
+        return b.select(b.fcmp_ordered("<" if name == "min" else ">", c, a), c, a)
 
-    with _loop(b, b0, b1) as member:
-        with _loop(b, _i(0), N) as node:
-            for q in range(n):
-                b.store(b.load(per_node(X, q, node, member)), local(local_x, q, node))
-        cpar = (
-            [b.load(b.gep(CP, [flat(_i(k), member, B)])) for k in range(len(cp.parameters))]
-            if cp
-            else []
+    def element(self, node: ast.Subscript):
+        """The address of ``array[i, j, ...]`` (C order, the array's declared shape)."""
+        name = node.value.id
+        _, shape = self.arrays[name]
+        index = node.slice.elts if isinstance(node.slice, ast.Tuple) else [node.slice]
+        flat = self.emit(index[0])
+        for size, i in zip(shape[1:], index[1:], strict=True):
+            size = _i(size) if isinstance(size, int) else self.values[size]
+            flat = self.b.add(self.b.mul(flat, size), self.emit(i))
+        return self.b.gep(self.values[name], [flat])
+
+    def refused(self, node) -> SpecError:
+        return SpecError(
+            f"the llvm backend cannot compile '{ast.unparse(node)}'",
+            hint="run this model with backend='numba' or 'numpy'",
         )
-        with _loop(b, _i(0), count) as i:
-            step_n = b.add(start, i)
-            t = b.fmul(b.sitofp(step_n, F64), dt)
-            pos = _python_mod(b, step_n, L)
-            with _loop(b, _i(0), N) as node:
-                for r, q in enumerate(rows):
-                    slot = b.gep(H, [flat(member, _i(r), n_h, node, N, pos, L)])
-                    b.store(b.load(local(local_x, q, node)), slot)
-                for k in range(n_c):
-                    b.store(b.load(per_node(C, k, node, member)), local(local_c, k, node))
-            for term, target in zip(cp.terms, cp.targets, strict=True) if cp else ():
-                with _loop(b, _i(0), N) as node:
-                    b.store(_f(0.0), acc)
-                    first = b.load(b.gep(indptr, [node]))
-                    last = b.load(b.gep(indptr, [b.add(node, _i(1))]))
-                    with _loop(b, first, last) as e:
-                        j = b.load(b.gep(sources, [e]))
-                        delay = b.load(b.gep(delays, [flat(e, member, B)]))
-                        row = b.sub(pos, delay)  # (n - delay) % L, as 0 <= delay < L
-                        row = b.select(b.icmp_signed("<", row, _i(0)), b.add(row, L), row)
-                        values = [
-                            b.load(local(local_x, q, node))
-                            if side == "i"
-                            else b.load(
-                                b.gep(H, [flat(member, _i(rows.index(q)), n_h, j, N, row, L)])
-                            )
-                            for q, side in term
-                        ]
-                        pre = call("coupling_pre", [*values, *cpar])
-                        weight = b.load(b.gep(weights, [e]))
-                        b.store(b.fadd(b.load(acc), b.fmul(weight, pre)), acc)
-                    nodes = [] if "N" in cp.parameters else [n_f]
-                    post = call("coupling_post", [b.load(acc), *cpar, *nodes])
-                    slot = local(local_c, target, node)
-                    b.store(b.fadd(b.load(slot), post), slot)
-            offset = 0
-            for k, stim in enumerate(kernel.stimuli):
-                spar = [b.load(b.gep(SP, [flat(_i(offset + m), member, B)]))
-                        for m in range(len(stim.parameters))]  # fmt: skip
-                offset += len(stim.parameters)
-                value = call(f"stimulus_{k}", [t, *spar])
-                with _loop(b, _i(0), N) as node:
-                    slot = local(local_c, stim.target, node)
-                    weight = b.load(b.gep(SW, [flat(_i(k), node, N)]))
-                    b.store(b.fadd(b.load(slot), b.fmul(value, weight)), slot)
-            with _loop(b, _i(0), N) as node:  # every node steps
-                env = {f"_z{q}": b.load(local(local_x, q, node)) for q in range(n)}
-                env |= {f"_z{n + q}": b.load(per_node(P, q, node, member)) for q in range(n_p)}
-                env |= {f"_z{n + n_p + q}": b.load(local(local_c, q, node)) for q in range(n_c)}
-                for q in range(n_w):
-                    noise = b.gep(W, [flat(i, _i(q), n_w, node, N, member, B)])
-                    env[f"_w{q}"] = b.load(noise)
-                env |= {"_t": t, "_dt": dt}
-                for statement in step:
-                    (target,) = statement.targets
-                    env[target.id] = emit.emit(statement.value, env)
-                for q in range(n):
-                    b.store(emit.number(env[f"_r{q}"]), local(local_y, q, node))
-            k = b.sub(step_n, n_transient)
-            recorded = b.icmp_signed(">=", k, _i(0))
-            with _loop(b, _i(0), N) as node:
-                for q in range(n):
-                    value = b.load(local(local_y, q, node))
-                    b.store(value, local(local_x, q, node))
-                    with b.if_then(recorded):
-                        b.store(value, b.gep(out, [flat(k, _i(q), n, node, N, member, B)]))
-        with _loop(b, _i(0), N) as node:
-            for q in range(n):
-                b.store(b.load(local(local_x, q, node)), per_node(X, q, node, member))
-    b.ret_void()
+
+    # -- statements ---------------------------------------------------------------------------
+    def statements(self, nodes: list[ast.stmt]) -> None:
+        for node in nodes:
+            self.statement(node)
+
+    def statement(self, node: ast.stmt) -> None:
+        b = self.b
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
+            return  # a docstring
+        if isinstance(node, ast.AugAssign):
+            value = ast.BinOp(ast.Name(node.target.id, ast.Load())
+                              if isinstance(node.target, ast.Name) else node.target,
+                              node.op, node.value)  # fmt: skip
+            node = ast.Assign([node.target], value)
+        if isinstance(node, ast.Assign) and len(node.targets) == 1:
+            (target,) = node.targets
+            call = node.value
+            if (isinstance(target, ast.Name) and isinstance(call, ast.Call)
+                    and getattr(call.func, "id", None) in ("zeros", "empty")):  # fmt: skip
+                self.local_array(target.id, call)
+            elif isinstance(target, ast.Subscript):
+                value = self.emit(node.value)
+                dtype, _ = self.arrays[target.value.id]
+                value = self.number(value) if dtype == "f64" else value
+                b.store(value, self.element(target))
+            elif isinstance(target, ast.Name):
+                self.assign(target.id, self.emit(node.value))
+            else:
+                raise self.refused(node)
+        elif (
+            isinstance(node, ast.For)
+            and isinstance(node.target, ast.Name)
+            and isinstance(node.iter, ast.Call)
+            and getattr(node.iter.func, "id", None) == "range"
+        ):
+            bounds = [self.emit(a) for a in node.iter.args]
+            start, stop = (_i(0), *bounds) if len(bounds) == 1 else bounds
+            with _loop(b, start, stop) as i:
+                self.values[node.target.id] = i
+                self.statements(node.body)
+        elif isinstance(node, ast.If):
+            test = self.truth(self.emit(node.test))
+            if node.orelse:
+                with b.if_else(test) as (then, otherwise):
+                    with then:
+                        self.statements(node.body)
+                    with otherwise:
+                        self.statements(node.orelse)
+            else:
+                with b.if_then(test):
+                    self.statements(node.body)
+        else:
+            raise self.refused(node)
+
+    def assign(self, name: str, value) -> None:
+        """``name = value``: an SSA value, or a store to the name's slot when it is assigned
+        again (the slot's type is the first value's; floats stay floats)."""
+        if name not in self.again:
+            self.values[name] = value
+            return
+        if name not in self.slots:
+            self.slots[name] = self.slots_at.alloca(value.type, name=name)
+        slot = self.slots[name]
+        kind = slot.type.pointee
+        if kind == F64:
+            value = self.number(value)
+        elif kind != value.type:
+            raise SpecError(f"the llvm backend: '{name}' changes type ({kind} -> {value.type})")
+        self.b.store(value, slot)
+
+    def local_array(self, name: str, call: ast.Call) -> None:
+        """``name = zeros(n)`` or ``empty(n)``: a local array of doubles on the stack, made in
+        the entry block (so its size may depend on the arguments only)."""
+        body, self.b = self.b, self.slots_at
+        try:
+            array = self.b.alloca(F64, size=self.emit(call.args[0]), name=name)
+        finally:
+            self.b = body
+        size = array.operands[0]
+        if call.func.id == "zeros":
+            with _loop(self.b, _i(0), size) as r:
+                self.b.store(_f(0.0), self.b.gep(array, [r]))
+        self.values[name] = array
+        self.arrays[name] = ("f64", (None,))
 
 
 @refuse_deep_nesting
@@ -349,17 +300,8 @@ def render_module(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> ir
     network = kernel.coupling is not None or bool(kernel.stimuli)
     if drivers is None:
         drivers = ("integrate_network",) if network else DRIVERS[:3]
-    source = kernel_source(kernel)
+    functions = _user_functions(kernel_source(kernel))
     module = ir.Module(name=f"brainspec kernel {kernel.key}")
-    kept = tuple(s for s in STATISTICS if s in statistics)
-    if {"integrate_block", "stats_block"} & set(drivers):
-        _define_vexp(module)
     for name in drivers:
-        if name not in DRIVERS:
-            raise ValueError(f"unknown driver {name!r}; the drivers are {DRIVERS}")
-        if name == "integrate_network":
-            _network_driver(module, kernel, source)
-            continue
-        lanes = 1 if name == "integrate_serial" else BLOCK
-        _driver(module, name, kernel, source, lanes, kept if name == "stats_block" else None)
+        _Translator(module, driver(kernel, name, statistics), functions)
     return module

@@ -39,11 +39,13 @@ import threading
 
 import numpy as np
 
+from brainspec.backends.loops import BLOCK, ENTRY_POINTS, STATISTICS
 from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = [
     "STATISTICS",
     "cache_key",
+    "entry_point",
     "member_statistics",
     "run_blocks",
     "simulate",
@@ -53,8 +55,6 @@ __all__ = [
     "worker_threads",
 ]
 
-#: the running statistics ``integrate_stats`` can keep (Welford's mean and M2, min, max)
-STATISTICS = ("mean", "m2", "min", "max")
 
 _POOL: dict = {}  # threads -> ThreadPoolExecutor, made on first use, dropped in forked children
 _POOL_LOCK = threading.Lock()
@@ -110,6 +110,34 @@ def run_blocks(kernel, members: int, *args, block: int, threads: int) -> None:
         wait(futures)  # no thread may still write into the arrays when this returns
     for future in futures:
         future.result()
+
+
+def entry_point(name: str, driver, threads=worker_threads):
+    """The entry point ``name`` (a key of :data:`~brainspec.backends.loops.ENTRY_POINTS`, with
+    the calling convention of the module docstring) over the compiled ``driver`` it runs
+    (called as :class:`~brainspec.backends.loops.Driver` describes it, members ``b0 .. b1 - 1``
+    last), on at most ``threads()`` threads (asked at each call)."""
+    if name not in ENTRY_POINTS:
+        raise KeyError(f"{name!r}; the entry points are {list(ENTRY_POINTS)}")
+    if name == "integrate_network":
+
+        def network(X, P, C, W, H, dt, start, count, n_transient, out, *edges):
+            run_blocks(driver, X.shape[2], X, P, C, W, H, out, *edges, dt, start, count,
+                       n_transient, block=1, threads=threads())  # fmt: skip
+
+        return network
+    if name == "integrate_serial":
+
+        def serial(X, P, C, W, dt, start, count, n_transient, out):
+            driver(X, P, C, W, out, dt, start, count, n_transient, 0, X.shape[1])
+
+        return serial
+
+    def blocks(X, P, C, W, dt, start, count, n_transient, *out):
+        run_blocks(driver, X.shape[1], X, P, C, W, *out, dt, start, count, n_transient,
+                   block=BLOCK, threads=threads())  # fmt: skip
+
+    return blocks
 
 
 def cache_key(kernel, statistics) -> tuple[str, tuple[str, ...]]:

@@ -2,21 +2,18 @@
 
 The kernel source of :mod:`brainspec.lower.kernel` (the same text the numpy backend runs) is
 put into a module (written by :mod:`brainspec.backends.numba_source`, see :func:`render_source`)
-whose functions are compiled with ``numba.njit``,
-together with drivers specialised to the model (``integrate`` writes the recorded rows,
-``integrate_stats`` keeps running statistics, ``integrate_serial`` runs one member): they call
-``step`` once per member and time step.
+whose functions are compiled with ``numba.njit``, together with the drivers of
+:mod:`brainspec.backends.loops` (the llvm backend compiles the same descriptions).
 
 Loop layout
     Nodes and batch members are flattened into ``M`` independent members. A batch runs in
     blocks of :data:`BLOCK` members, members innermost: a block's states, parameters and
     statistics live in one local array, row by row, and the inner loop steps every member of
-    the block with straight-line code (``step`` and ``dfun`` are written out, and :func:`exp` has
-    no branches), which LLVM vectorises. Blocks run on a thread pool (the kernels release the
-    GIL; :func:`run_blocks`), which compiles much faster than ``prange``. A run of fewer than
-    :data:`SERIAL_BELOW` members calls ``integrate_serial``, one member at a time with its
-    state in scalars. Networks step every node at every step in ``integrate_network``
-    (``prange`` over batch members).
+    the block with straight-line code (``step`` and ``dfun`` are written out, and :func:`vexp`
+    has no branches), which LLVM vectorises. Blocks run on a thread pool (the drivers release
+    the GIL; :func:`run_blocks`), which compiles much faster than ``prange``. A run of fewer
+    than :data:`SERIAL_BELOW` members runs one member at a time with its state in scalars.
+    Networks step every node at every step, batch members on the same pool.
 Time chunks and noise
     The run goes chunk by chunk (:func:`~brainspec.lower.plan.time_chunks`); the state is
     carried between chunks in an array and the noise of each chunk is drawn on the host with
@@ -59,8 +56,9 @@ from numba.extending import intrinsic
 
 from brainspec.backends import members as members_
 from brainspec.backends.diskcache import backend_dir, write_once
+from brainspec.backends.loops import BLOCK, ENTRY_POINTS, STATISTICS
 from brainspec.backends.numba_cache import check_module, checked_jit
-from brainspec.backends.numba_source import BLOCK, STATISTICS, render_source
+from brainspec.backends.numba_source import render_source
 from brainspec.lower.kernel import NAMESPACE_NAMES, KernelSpec
 from brainspec.lower.plan import RunPlan
 
@@ -234,11 +232,15 @@ def namespace() -> dict:
 SERIAL_BELOW = 16
 
 
+def _threads() -> int:
+    """The threads of numba's drivers: ``numba.config.NUMBA_NUM_THREADS``."""
+    return max(1, int(numba.config.NUMBA_NUM_THREADS))
+
+
 def run_blocks(kernel, members: int, *args) -> None:
-    """:func:`brainspec.backends.members.run_blocks` on ``numba.config.NUMBA_NUM_THREADS``
-    threads (the generated block drivers' entry points call it)."""
-    threads = max(1, int(numba.config.NUMBA_NUM_THREADS))
-    members_.run_blocks(kernel, members, *args, block=BLOCK, threads=threads)
+    """:func:`brainspec.backends.members.run_blocks` in blocks of :data:`BLOCK` members on
+    ``numba.config.NUMBA_NUM_THREADS`` threads."""
+    members_.run_blocks(kernel, members, *args, block=BLOCK, threads=_threads())
 
 
 def cache_dir() -> Path:
@@ -287,14 +289,19 @@ _CACHE: dict[str, dict] = {}
 
 
 def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
-    """The generated module's namespace for ``kernel`` (``integrate``, ``step``, ``dfun`` ...;
-    ``integrate_stats`` keeping ``statistics``).
+    """The generated module's namespace for ``kernel`` (``step``, ``dfun``, the drivers
+    ``_integrate_block`` ...; ``_stats_block`` keeping ``statistics``) with the entry points of
+    :mod:`brainspec.backends.members` (``integrate``, ``integrate_serial`` ...) over them.
 
     Functions compile on their first call (or load from numba's disk cache).
     """
     key, statistics = members_.cache_key(kernel, statistics)
     if key not in _CACHE:
-        _CACHE[key] = _load(render_source(kernel, statistics))
+        scope = dict(_load(render_source(kernel, statistics)))
+        for entry, driver in ENTRY_POINTS.items():
+            if f"_{driver}" in scope:
+                scope[entry] = members_.entry_point(entry, scope[f"_{driver}"], _threads)
+        _CACHE[key] = scope
     return _CACHE[key]
 
 

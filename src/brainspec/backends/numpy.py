@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import sympy
 
+from brainspec.backends.array_network import ArrayOps, NetworkStep, initial_history
 from brainspec.lower.kernel import KernelPrinter, kernel_source
 from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 from brainspec.lower.program import Temporary, structure_key
@@ -24,6 +25,7 @@ __all__ = [
     "NAME",
     "compile_kernel",
     "namespace",
+    "network_step",
     "render_source",
     "scalar_namespace",
     "simulate",
@@ -173,57 +175,36 @@ def compile_kernel(kernel) -> dict:
     return _CACHE[kernel.key]
 
 
-class _Network:
-    """The coupling and stimuli of one run: a history ring buffer and per-step input values."""
+def _set_history(H: np.ndarray, pos: int, values: list[np.ndarray]) -> np.ndarray:
+    for r, v in enumerate(values):
+        H[pos, r] = v
+    return H
 
-    def __init__(self, plan: RunPlan, scope: dict, X: list[np.ndarray]):
-        from scipy import sparse
 
-        net, kernel = plan.network, plan.kernel
-        self.net, self.cp, self.stimuli = net, kernel.coupling, kernel.stimuli
-        self.scope = scope
-        n_inputs = len(kernel.program.coupling_inputs)
-        self.base = [plan.inputs[k] for k in range(n_inputs)]
-        self.L = net.horizon
-        if self.cp is not None:
-            rows = self.cp.history_states
-            self.rows = {s: r for r, s in enumerate(rows)}
-            self.H = np.empty((self.L, len(rows), *plan.batch_shape))
-            self.H[:] = np.stack([X[s] for s in rows])[None]  # history before 0 = initial state
-            # gx = S @ (pre values per edge): S sums each target's incoming edges, weighted
-            self.S = sparse.csr_matrix(
-                (net.weights, (net.targets, np.arange(net.targets.size))),
-                shape=(net.n_nodes, net.targets.size),
-            )
-            self.cparams = list(net.coupling_params[:, None, :])
-            self.members = np.arange(plan.batch_shape[1])[None, :]
-            self.nodes = [] if "N" in self.cp.parameters else [float(net.n_nodes)]
+def network_step(plan: RunPlan, scope: dict) -> NetworkStep:
+    """The coupling and stimuli of ``plan`` for numpy arrays (the edges summed per target by a
+    sparse matrix product); see :mod:`brainspec.backends.array_network`."""
+    from scipy import sparse
 
-    def inputs(self, X: list[np.ndarray], n: int, t: float) -> list[np.ndarray]:
-        """The coupling inputs at step ``n`` (time ``t``) from the state ``X`` and the history."""
-        inputs = [b.copy() for b in self.base]
-        cp, net = self.cp, self.net
-        if cp is not None:
-            pos = n % self.L
-            for s, r in self.rows.items():
-                self.H[pos, r] = X[s]
-            past = (n - net.delays) % self.L  # (edges, members)
-            pre, post = self.scope["coupling_pre"], self.scope["coupling_post"]
-            for term, target in zip(cp.terms, cp.targets, strict=True):
-                args = [
-                    X[s][net.targets]
-                    if side == "i"
-                    else self.H[past, self.rows[s], net.sources[:, None], self.members]
-                    for s, side in term
-                ]
-                gx = self.S @ np.broadcast_to(pre(*args, *self.cparams), args[0].shape)
-                inputs[target] = inputs[target] + post(gx, *self.cparams, *self.nodes)
-        for k, stim in enumerate(self.stimuli):
-            value = self.scope[f"stimulus_{k}"](t, *self.net.stimulus_params[k][:, None, :])
-            inputs[stim.target] = (
-                inputs[stim.target] + value * self.net.stimulus_weights[k][:, None]
-            )
-        return inputs
+    net = plan.network
+    # S @ (pre values per edge): S sums each target's incoming edges, weighted
+    S = sparse.csr_matrix(
+        (net.weights, (net.targets, np.arange(net.targets.size))),
+        shape=(net.n_nodes, net.targets.size),
+    )
+    return NetworkStep.of(
+        ArrayOps(np.broadcast_to, _set_history, S.__matmul__),
+        plan.kernel,
+        scope,
+        targets=net.targets,
+        sources=net.sources,
+        delays=net.delays,
+        coupling_params=net.coupling_params,
+        stimulus_params=net.stimulus_params,
+        stimulus_weights=net.stimulus_weights,
+        n_nodes=net.n_nodes,
+        horizon=net.horizon,
+    )
 
 
 def simulate(plan: RunPlan) -> np.ndarray | None:
@@ -239,8 +220,9 @@ def simulate(plan: RunPlan) -> np.ndarray | None:
     n_states = plan.x0.shape[0]
     X = [plan.x0[i].astype(float, copy=True) for i in range(n_states)]
     params = list(plan.params)
-    inputs = list(plan.inputs)
-    network = _Network(plan, scope, X) if plan.network is not None else None
+    base = inputs = list(plan.inputs)
+    network = network_step(plan, scope) if plan.network is not None else None
+    H = initial_history(plan) if network is not None else None
     recorder = Recorder(plan)
     rng = plan.rng() if plan.sigma is not None else None
     dt = plan.dt
@@ -252,7 +234,7 @@ def simulate(plan: RunPlan) -> np.ndarray | None:
                 n = start + i
                 noise = W[i] if W is not None else ()
                 if network is not None:
-                    inputs = network.inputs(X, n, n * dt)
+                    inputs, H = network.inputs(X, H, n, n * dt, base)
                 X = step(*X, *params, *inputs, n * dt, dt, *noise)
                 if i >= skip:
                     for s in range(n_states):

@@ -1,0 +1,350 @@
+"""The drivers of the compiled backends, described once.
+
+A driver is the loop that runs a kernel's ``step`` over members and time: loading a block of
+members, the step of every member, recording rows or running statistics, the network's
+coupling from a history with delays, the stimuli. This module describes each driver once, as a
+:class:`Driver`: its arguments (arrays with their shapes, scalars) and its body, a small
+subset of Python (``for ... in range``, ``if``, assignments to names and to array elements,
+arithmetic on floats and integers, ``min``, ``abs``, ``float``, ``int``, conditional
+expressions, the kernel's functions written out). Two small printers turn it into code:
+:mod:`brainspec.backends.numba_source` (Python text for ``numba.njit``) and
+:mod:`brainspec.backends.llvm_source` (LLVM IR). So a new delay read, coupling feature or
+streamed observation is written here, once, for both.
+
+The drivers (their names are :data:`DRIVERS`; each steps its members ``b0 .. b1 - 1`` of
+blocks, members or batch members, so the host can split them over threads):
+
+- ``integrate_serial`` one member at a time, its rows in scalars;
+- ``integrate_block`` and ``stats_block``: blocks of :data:`BLOCK` members, members innermost
+  in one local array of rows ``Z[row * BLOCK + j]`` (states, parameters, inputs, noise
+  increments; for statistics Welford's mean and M2, min, max, the first non-finite step and
+  its state); every access is a constant offset plus ``j`` and the step of the block's
+  members is one straight-line loop calling the branch-free ``_vexp``, so LLVM vectorises it.
+  The last block is padded with copies of its last member (never written out);
+- ``integrate_network``: batch members, every node stepped at every step, the coupling from
+  the history ring buffer (computed once per step and held over its stages), stimuli added.
+
+The arrays and the host side of these drivers are :mod:`brainspec.backends.members`'.
+
+Examples
+--------
+>>> from brainspec import Dynamics
+>>> from brainspec.lower.program import lower
+>>> d = Dynamics(state_variables={"x": {"equation": "-x"}})
+>>> serial = driver(KernelSpec(lower(d), "Euler"), "integrate_serial")
+>>> [a.name for a in serial.arrays], serial.sizes
+(['X', 'P', 'C', 'W', 'out'], (('M', 'X', 1),))
+>>> print(serial.body)
+    for _b in range(b0, b1):
+        _m0 = _b * 1
+        _m = _m0
+        _z0 = X[0, _m]
+        for _i in range(count):
+            _n = start + _i
+            _t = _n * dt
+            _k = _n - n_transient
+            _s0_u_x = _z0
+            _s0_t = _t
+            _s0_dt = dt
+            _s1_u_x = _s0_u_x
+            _s1_t = _s0_t
+            _s1_d_u_x = -_s1_u_x
+            _s0_k0_u_x = _s1_d_u_x
+            _s0_next_u_x = _s0_u_x + _s0_dt * _s0_k0_u_x
+            _r0 = _s0_next_u_x
+            _z0 = float(_r0)
+            if _k >= 0:
+                out[_k, 0, _m0] = _z0
+        X[0, _m0] = _z0
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+
+from brainspec.backends.inline import inlined_call
+from brainspec.lower.kernel import KernelSpec, kernel_source
+
+__all__ = ["BLOCK", "DRIVERS", "ENTRY_POINTS", "STATISTICS", "Array", "Driver", "driver"]
+
+#: members per block of the block drivers (a multiple of every SIMD width)
+BLOCK = 64
+#: the drivers a kernel can have
+DRIVERS = ("integrate_serial", "integrate_block", "stats_block", "integrate_network")
+#: the entry points of :mod:`brainspec.backends.members` and the driver each runs
+ENTRY_POINTS = {
+    "integrate_serial": "integrate_serial",
+    "integrate": "integrate_block",
+    "integrate_stats": "stats_block",
+    "integrate_network": "integrate_network",
+}
+#: the running statistics ``stats_block`` can keep (Welford's mean and M2, min, max)
+STATISTICS = ("mean", "m2", "min", "max")
+
+
+@dataclass(frozen=True)
+class Array:
+    """An array argument: C-contiguous, ``dtype`` ``"f64"`` or ``"i64"``, its ``shape`` by
+    axis (ints, or names of the driver's sizes and scalars; the first is never read)."""
+
+    name: str
+    dtype: str
+    shape: tuple
+
+
+@dataclass(frozen=True)
+class Driver:
+    """One driver: called with ``arrays`` then ``scalars`` (``(name, "f64" | "i64")``);
+    ``sizes`` are ``(name, array, axis)``, the lengths the body reads from the arrays' shapes;
+    ``body`` the statements (indented by four spaces, the subset of the module docstring)."""
+
+    name: str
+    arrays: tuple[Array, ...]
+    scalars: tuple[tuple[str, str], ...]
+    sizes: tuple[tuple[str, str, int], ...]
+    body: str
+
+    @property
+    def arguments(self) -> list[str]:
+        """The argument names, in order."""
+        return [a.name for a in self.arrays] + [name for name, _ in self.scalars]
+
+
+_CHUNK = (("dt", "f64"), ("start", "i64"), ("count", "i64"), ("n_transient", "i64"))
+_SHARE = (("b0", "i64"), ("b1", "i64"))
+
+
+class _FastExp(ast.NodeTransformer):
+    """``exp`` calls as the branch-free ``_vexp`` (loops that call it vectorise)."""
+
+    def visit_Call(self, node: ast.Call) -> ast.Call:
+        self.generic_visit(node)
+        if isinstance(node.func, ast.Name) and node.func.id == "exp":
+            node.func = ast.Name("_vexp", ast.Load())
+        return node
+
+
+def _written_out(source: str, function: str, arguments, results, prefix, vector=False):
+    """``results = function(*arguments)`` as statements (see :mod:`~brainspec.backends.inline`),
+    with the branch-free exp for ``vector`` loops."""
+    lines = inlined_call(source, function, list(arguments), list(results), prefix=prefix)
+    if not vector:
+        return lines
+    return [ast.unparse(_FastExp().visit(ast.parse(line))) for line in lines]
+
+
+def _indent(lines, depth: int) -> list[str]:
+    return [" " * (4 * depth) + line for line in lines]
+
+
+def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
+    """``integrate_serial`` (``lanes`` 1), ``integrate_block`` or ``stats_block`` (``kept``
+    statistics; ``None``: record the rows)."""
+    prog = kernel.program
+    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
+    n_w = len(kernel.noise_states)
+    w0 = n + n_p + n_c  # first noise row
+    a0 = w0 + n_w  # statistics: mean rows, then M2, min, max; then F and G
+    f0 = a0 + 4 * n
+    stats = kept is not None
+    n_rows = f0 + 2 if stats else a0
+    one = lanes == 1
+    member = "_m0" if one else "_m0 + _j"
+
+    def z(row: int) -> str:
+        return f"_z{row}" if one else (f"Z[{row * lanes} + _j]" if row else "Z[_j]")
+
+    def lanes_of(count: str, body: list[str]) -> list[str]:
+        return body if one else [f"for _j in range({count}):", *_indent(body, 1)]
+
+    def rows(count: int, first: int, line) -> list[str]:
+        """``line(at, q)`` for the ``count`` rows from ``first``, ``at(k)`` being the row ``k``
+        rows after the current one: written out in scalars (one lane), else a loop over ``q``
+        (a short loop inside the loop over lanes: LLVM unrolls it and vectorises the lanes)."""
+        if one:
+            return [
+                text for r in range(count) for text in line(lambda k, r=r: z(first + r + k), str(r))
+            ]
+
+        def at(k: int) -> str:
+            return f"Z[({first + k} + _q) * {lanes} + _j]" if first + k else f"Z[_q * {lanes} + _j]"
+
+        return [f"for _q in range({count}):", *_indent(line(at, "_q"), 1)] if count else []
+
+    source = kernel_source(kernel)
+    arguments = [z(r) for r in range(w0)] + ["_t", "dt"] + [z(w0 + q) for q in range(n_w)]
+    step = _written_out(source, "step", arguments, [f"_r{q}" for q in range(n)], "_s",
+                        vector=not one)  # fmt: skip
+
+    load = [f"_m = {'_m0' if one else '_m0 + min(_j, _nj - 1)'}"]
+    for array, first, count in (("X", 0, n), ("P", n, n_p), ("C", n + n_p, n_c)):
+        load += rows(count, first, lambda at, q, a=array: [f"{at(0)} = {a}[{q}, _m]"])
+    store = rows(n, 0, lambda at, q: [f"X[{q}, {member}] = {at(0)}"])
+    if stats:
+        for i in range(4):
+            load += rows(n, a0 + i * n, lambda at, q, i=i: [f"{at(0)} = S[{i}, {q}, _m]"])
+            store += rows(n, a0 + i * n, lambda at, q, i=i: [f"S[{i}, {q}, {member}] = {at(0)}"])
+        load += [f"{z(f0)} = float(F[_m]) if F[_m] >= 0 else inf  # inf: finite so far",
+                 f"{z(f0 + 1)} = float(G[_m])"]  # fmt: skip
+        store += [f"F[{member}] = int({z(f0)}) if {z(f0)} < inf else -1",
+                  f"G[{member}] = int({z(f0 + 1)})"]  # fmt: skip
+
+        def update(at, q: str) -> list[str]:
+            """Welford's step, min, max and the first non-finite step of state ``q``."""
+            mean, m2, lo, hi = (at(a0 + i * n) for i in range(4))
+            lines = [f"_x = {at(0)}"]
+            if "mean" in kept:
+                lines += [f"_d = _x - {mean}", f"_a = {mean} + _d * _w", f"{mean} = _a"]
+                lines += [f"{m2} = {m2} + _d * (_x - _a)"] if "m2" in kept else []
+            lines += [f"_v = {lo}", f"{lo} = _x if _x < _v else _v"] if "min" in kept else []
+            lines += [f"_v = {hi}", f"{hi} = _x if _x > _v else _v"] if "max" in kept else []
+            return [  # the first non-finite step as a running min (a select: it vectorises)
+                *lines,
+                "_f = inf if abs(_x) < inf else float(_k)",
+                f"{z(f0 + 1)} = float({q}) if _f < {z(f0)} else {z(f0 + 1)}",
+                f"{z(f0)} = min({z(f0)}, _f)",
+            ]
+
+        record = ["_w = 1.0 / (_k + 1)  # the weight of step _k in the running mean"]
+        record += lanes_of(str(lanes), rows(n, 0, update))
+    else:
+        record = lanes_of("_nj", rows(n, 0, lambda at, q: [f"out[_k, {q}, {member}] = {at(0)}"]))
+
+    noise = rows(n_w, w0, lambda at, q: [f"{at(0)} = W[_i, {q}, {member}]"])
+    body = [
+        *([f"Z = zeros({n_rows * lanes})"] if not one else []),
+        "for _b in range(b0, b1):",
+        f"    _m0 = _b * {lanes}",
+        *([] if one else [f"    _nj = min({lanes}, M - _m0)"]),
+        *_indent(lanes_of(str(lanes), load), 1),
+        "    for _i in range(count):",
+        "        _n = start + _i",
+        "        _t = _n * dt",
+        "        _k = _n - n_transient",
+        *_indent(lanes_of("_nj", noise) if noise else [], 2),
+        *_indent(lanes_of(str(lanes), [*step, *(f"{z(q)} = float(_r{q})" for q in range(n))]), 2),
+        "        if _k >= 0:",
+        *_indent(record, 3),
+        *_indent(lanes_of("_nj", store), 1),
+    ]
+    result = Array("S", "f64", (4, n, "M")) if stats else Array("out", "f64", ("count", n, "M"))
+    flags = (Array("F", "i64", ("M",)), Array("G", "i64", ("M",))) if stats else ()
+    arrays = (
+        Array("X", "f64", (n, "M")),
+        Array("P", "f64", (n_p, "M")),
+        Array("C", "f64", (n_c, "M")),
+        Array("W", "f64", ("count", n_w, "M")),
+        result,
+        *flags,
+    )
+    return Driver(name, arrays, (*_CHUNK, *_SHARE), (("M", "X", 1),), "\n".join(_indent(body, 1)))
+
+
+def _network(kernel: KernelSpec) -> Driver:
+    """``integrate_network``: batch members ``b0 .. b1 - 1``, every node at every step."""
+    prog, cp = kernel.program, kernel.coupling
+    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
+    n_w = len(kernel.noise_states)
+    rows = cp.history_states if cp is not None else ()
+    source = kernel_source(kernel)
+
+    def local(name: str, row: int) -> str:  # (rows, N) arrays of one member, flat
+        return f"{name}[{row} * N + _node]" if row else f"{name}[_node]"
+
+    def per_node(loop: list[str]) -> list[str]:
+        return ["for _node in range(N):", *_indent(loop, 1)]
+
+    n_cp = len(cp.parameters) if cp is not None else 0
+    n_sp = sum(len(stim.parameters) for stim in kernel.stimuli)
+    body = [
+        f"_X = empty({n} * N)",
+        f"_Y = empty({n} * N)",
+        f"_C = empty({max(n_c, 1)} * N)",
+        "for _b in range(b0, b1):",
+        *_indent(per_node([f"{local('_X', q)} = X[{q}, _node, _b]" for q in range(n)]), 1),
+        *(f"    _cp{i} = CP[{i}, _b]" for i in range(n_cp)),  # a member's coupling and
+        *(f"    _sp{i} = SP[{i}, _b]" for i in range(n_sp)),  # stimulus parameters
+        "    for _i in range(count):",
+        "        _n = start + _i",
+        "        _t = _n * dt",
+        "        _pos = _n % L",
+    ]
+    fill = [f"H[_b, {r}, _node, _pos] = {local('_X', q)}" for r, q in enumerate(rows)]
+    fill += [f"{local('_C', k)} = C[{k}, _node, _b]" for k in range(n_c)]
+    body += _indent(per_node(fill), 2) if fill else []
+    if cp is not None:
+        parameters = [f"_cp{i}" for i in range(n_cp)]
+        nodes = [] if "N" in cp.parameters else ["float(N)"]
+        for number, (term, target) in enumerate(zip(cp.terms, cp.targets, strict=True)):
+            values = [
+                local("_X", q) if side == "i" else f"H[_b, {rows.index(q)}, _j, _row]"
+                for q, side in term
+            ]
+            pre = _written_out(source, "coupling_pre", [*values, *parameters], ["_pre"],
+                               f"_p{number}_")  # fmt: skip
+            post = _written_out(source, "coupling_post", ["_acc", *parameters, *nodes],
+                                ["_post"], f"_q{number}_")  # fmt: skip
+            gather = [
+                "_j = sources[_e]",
+                "_row = _pos - delays[_e, _b]  # (n - delay) % L, as 0 <= delay < L",
+                "_row = _row + L if _row < 0 else _row",
+                *pre,
+                "_acc = _acc + weights[_e] * _pre",
+            ]
+            slot = local("_C", target)
+            edges = ["_acc = 0.0", "for _e in range(indptr[_node], indptr[_node + 1]):"]
+            body += _indent(per_node([*edges, *_indent(gather, 1), *post,
+                                      f"{slot} = {slot} + _post"]), 2)  # fmt: skip
+    offset = 0
+    for k, stim in enumerate(kernel.stimuli):
+        parameters = [f"_sp{offset + i}" for i in range(len(stim.parameters))]
+        offset += len(stim.parameters)
+        body += _indent(_written_out(source, f"stimulus_{k}", ["_t", *parameters], [f"_v{k}"],
+                                     f"_u{k}_"), 2)  # fmt: skip
+        slot = local("_C", stim.target)
+        body += _indent(per_node([f"{slot} = {slot} + _v{k} * SW[{k}, _node]"]), 2)
+    arguments = [local("_X", q) for q in range(n)] + [f"P[{q}, _node, _b]" for q in range(n_p)]
+    arguments += [local("_C", k) for k in range(n_c)] + ["_t", "dt"]
+    arguments += [f"W[_i, {q}, _node, _b]" for q in range(n_w)]
+    step = _written_out(source, "step", arguments, [f"_r{q}" for q in range(n)], "_s")
+    body += _indent(per_node([*step, *(f"{local('_Y', q)} = float(_r{q})" for q in range(n))]), 2)
+    advance = [f"{local('_X', q)} = {local('_Y', q)}" for q in range(n)]
+    advance += [
+        "if _k >= 0:",
+        *(f"    out[_k, {q}, _node, _b] = {local('_X', q)}" for q in range(n)),
+    ]
+    body += ["        _k = _n - n_transient", *_indent(per_node(advance), 2)]
+    body += _indent(per_node([f"X[{q}, _node, _b] = {local('_X', q)}" for q in range(n)]), 1)
+    arrays = (
+        Array("X", "f64", (n, "N", "B")),
+        Array("P", "f64", (n_p, "N", "B")),
+        Array("C", "f64", (n_c, "N", "B")),
+        Array("W", "f64", ("count", n_w, "N", "B")),
+        Array("H", "f64", ("B", max(len(rows), 1), "N", "L")),
+        Array("out", "f64", ("count", n, "N", "B")),
+        Array("sources", "i64", ("E",)),
+        Array("weights", "f64", ("E",)),
+        Array("delays", "i64", ("E", "B")),
+        Array("indptr", "i64", ("N",)),
+        Array("CP", "f64", (n_cp, "B")),
+        Array("SP", "f64", (offset, "B")),
+        Array("SW", "f64", (len(kernel.stimuli), "N")),
+    )
+    sizes = (("N", "X", 1), ("B", "X", 2), ("L", "H", 3))
+    return Driver("integrate_network", arrays, (*_CHUNK, *_SHARE), sizes,
+                  "\n".join(_indent(body, 1)))  # fmt: skip
+
+
+def driver(kernel: KernelSpec, name: str, statistics=STATISTICS) -> Driver:
+    """The :class:`Driver` ``name`` (one of :data:`DRIVERS`) of ``kernel``; ``stats_block``
+    keeps the ``statistics`` (a subset of :data:`STATISTICS`)."""
+    if name == "integrate_network":
+        return _network(kernel)
+    if name == "integrate_serial":
+        return _members(kernel, name, 1, None)
+    if name == "integrate_block":
+        return _members(kernel, name, BLOCK, None)
+    if name == "stats_block":
+        return _members(kernel, name, BLOCK, tuple(s for s in STATISTICS if s in statistics))
+    raise ValueError(f"unknown driver {name!r}; the drivers are {DRIVERS}")
