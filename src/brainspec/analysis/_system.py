@@ -23,7 +23,6 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
-from types import SimpleNamespace
 
 import numpy as np
 import sympy
@@ -31,6 +30,7 @@ import sympy
 from brainspec.backends.numpy import vectorised
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.lower.derivatives import jacobian, switching_functions
+from brainspec.lower.program import lowered
 from brainspec.symbolic.modes import parameter_value, state_entry
 
 __all__ = ["Setting", "domain_box", "exact", "program", "setting"]
@@ -38,10 +38,8 @@ __all__ = ["Setting", "domain_box", "exact", "program", "setting"]
 
 def program(dynamics):
     """The lowered program of ``dynamics`` (shared with the simulator's cache)."""
-    from brainspec.lower.program import program_of
-
     dynamics.validate()
-    return program_of(SimpleNamespace(dynamics=dynamics, integration=SimpleNamespace(noise=None)))
+    return lowered(dynamics)
 
 
 def exact(value) -> sympy.Expr:

@@ -53,6 +53,7 @@ __all__ = [
     "Temporary",
     "canonical",
     "lower",
+    "lowered",
     "program_of",
     "structure_key",
 ]
@@ -400,13 +401,18 @@ def _structure(dynamics) -> dict:
 
 
 def program_of(experiment) -> Program:
-    """The lowered program of an experiment, cached on its structure (equations, names, noise
-    expression), so runs that differ only in values lower once."""
+    """The lowered program of an experiment (its dynamics and noise expression), from the
+    cache of :func:`lowered`."""
     noise = experiment.integration.noise
-    expression = noise.expression if noise is not None else None
-    key = json.dumps([_structure(experiment.dynamics), expression])
+    return lowered(experiment.dynamics, noise.expression if noise is not None else None)
+
+
+def lowered(dynamics, noise_expression: str | None = None) -> Program:
+    """The lowered program of ``dynamics``, cached on its structure (equations, names, noise
+    expression), so runs that differ only in values lower once."""
+    key = json.dumps([_structure(dynamics), noise_expression])
     if key not in _PROGRAMS:
         if len(_PROGRAMS) >= MAX_PROGRAMS:
             _PROGRAMS.pop(next(iter(_PROGRAMS)))
-        _PROGRAMS[key] = lower(experiment.dynamics, noise_expression=expression)
+        _PROGRAMS[key] = lower(dynamics, noise_expression=noise_expression)
     return _PROGRAMS[key]
