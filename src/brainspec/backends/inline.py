@@ -1,7 +1,7 @@
 """Writing out a call of a generated kernel function as straight-line statements.
 
 The compiled block drivers (numba's and llvm's) step every member of a block in one loop whose
-body must hold no calls, so that LLVM vectorises it. :func:`inlined_call` turns
+body must hold no calls, so that LLVM vectorises it. :func:`inlined_statements` turns
 ``results = step(*arguments)`` into the statements of ``step``'s body and of the kernel functions
 it assigns from (``dfun``, ``gfun``), each with its arguments bound to fresh locals
 (``_i<n>_<name>``) and its locals renamed. Calls inside expressions (user functions, the
@@ -18,8 +18,8 @@ Examples
 ...     x_next = x + dt*k0_x
 ...     return (x_next,)
 ... '''
->>> for line in inlined_call(source, "step", ["X0", "A", "T", "0.1"], ["r"]):
-...     print(line)
+>>> for statement in inlined_statements(source, "step", ["X0", "A", "T", "0.1"], ["r"]):
+...     print(ast.unparse(statement))
 _i0_x = X0
 _i0_a = A
 _i0_t = T
@@ -39,7 +39,7 @@ import ast
 import copy
 import itertools
 
-__all__ = ["inlined_call", "inlined_statements"]
+__all__ = ["inlined_statements"]
 
 
 class _Renamed(ast.NodeTransformer):
@@ -104,11 +104,3 @@ def inlined_statements(
 
     values = [ast.parse(a, mode="eval").body for a in arguments]
     return expand(function, values, results)
-
-
-def inlined_call(
-    source: str, function: str, arguments: list[str], results: list[str], prefix: str = "_i"
-) -> list[str]:
-    """:func:`inlined_statements` as lines of Python source."""
-    statements = inlined_statements(source, function, arguments, results, prefix)
-    return [ast.unparse(s) for s in statements]

@@ -63,7 +63,7 @@ from __future__ import annotations
 import ast
 from dataclasses import dataclass
 
-from brainspec.backends.inline import inlined_call
+from brainspec.backends.inline import inlined_statements
 from brainspec.lower.kernel import KernelSpec, kernel_source
 
 __all__ = ["BLOCK", "DRIVERS", "ENTRY_POINTS", "STATISTICS", "Array", "Driver", "driver"]
@@ -128,10 +128,9 @@ class _FastExp(ast.NodeTransformer):
 def _written_out(source: str, function: str, arguments, results, prefix, vector=False):
     """``results = function(*arguments)`` as statements (see :mod:`~brainspec.backends.inline`),
     with the branch-free exp for ``vector`` loops."""
-    lines = inlined_call(source, function, list(arguments), list(results), prefix=prefix)
-    if not vector:
-        return lines
-    return [ast.unparse(_FastExp().visit(ast.parse(line))) for line in lines]
+    statements = inlined_statements(source, function, list(arguments), list(results), prefix)
+    fast = _FastExp() if vector else None
+    return [ast.unparse(fast.visit(s) if fast else s) for s in statements]
 
 
 def _indent(lines, depth: int) -> list[str]:
@@ -336,15 +335,24 @@ def _network(kernel: KernelSpec) -> Driver:
                   "\n".join(_indent(body, 1)))  # fmt: skip
 
 
+_DRIVERS: dict[tuple, Driver] = {}
+#: how many drivers are kept (oldest dropped first)
+MAX_DRIVERS = 64
+
+
 def driver(kernel: KernelSpec, name: str, statistics=STATISTICS) -> Driver:
     """The :class:`Driver` ``name`` (one of :data:`DRIVERS`) of ``kernel``; ``stats_block``
-    keeps the ``statistics`` (a subset of :data:`STATISTICS`)."""
-    if name == "integrate_network":
-        return _network(kernel)
-    if name == "integrate_serial":
-        return _members(kernel, name, 1, None)
-    if name == "integrate_block":
-        return _members(kernel, name, BLOCK, None)
-    if name == "stats_block":
-        return _members(kernel, name, BLOCK, tuple(s for s in STATISTICS if s in statistics))
-    raise ValueError(f"unknown driver {name!r}; the drivers are {DRIVERS}")
+    keeps the ``statistics`` (a subset of :data:`STATISTICS`). Kept by the kernel's key."""
+    kept = tuple(s for s in STATISTICS if s in statistics) if name == "stats_block" else None
+    key = (kernel.key, name, kept)
+    if key not in _DRIVERS:
+        if name == "integrate_network":
+            spec = _network(kernel)
+        elif name in ("integrate_serial", "integrate_block", "stats_block"):
+            spec = _members(kernel, name, 1 if name == "integrate_serial" else BLOCK, kept)
+        else:
+            raise ValueError(f"unknown driver {name!r}; the drivers are {DRIVERS}")
+        if len(_DRIVERS) >= MAX_DRIVERS:
+            _DRIVERS.pop(next(iter(_DRIVERS)))
+        _DRIVERS[key] = spec
+    return _DRIVERS[key]
