@@ -140,3 +140,18 @@ def test_unknown_drivers_and_statements_are_refused():
     odd = Driver("odd", (), (), (), "    while True:\n        pass")
     with pytest.raises(SpecError, match="cannot compile 'while True"):
         _llvm(odd)
+
+
+def test_the_models_own_functions_vectorise_in_the_block_loops():
+    """Zerlaut's transfer functions stay functions beside the kernel: the block loop calls their
+    copies with the branch-free exp, so the loop over members still vectorises."""
+    import re
+
+    exp = SimulationExperiment(dynamics=Dynamics.from_db("ZerlautAdaptationFirstOrder"))
+    exp.integration.step_size, exp.integration.duration = 0.01, 0.5
+    plan = make_plan(exp)
+    block, serial = (driver(plan.kernel, n).body for n in ("integrate_block", "integrate_serial"))
+    assert "_vec_u_" in block and not re.search(r"(?<!_vec_)\bu_\w+\(", block)
+    assert "_vec_" not in serial  # one member at a time: libm's exp, the scalar functions
+    module = str(llvm.compile_kernel(plan.kernel)["integrate"].driver.module)
+    assert re.search(r"<\d+ x double>", module)

@@ -46,7 +46,7 @@ from brainspec.backends.llvm_expressions import (
     _f,
     _i,
 )
-from brainspec.backends.loops import DRIVERS, STATISTICS, Driver, driver
+from brainspec.backends.loops import DRIVERS, STATISTICS, Driver, driver, vector_functions
 from brainspec.errors import SpecError, refuse_deep_nesting
 from brainspec.lower.kernel import KernelSpec, kernel_source
 
@@ -300,7 +300,7 @@ def render_module(kernel: KernelSpec, drivers=None, statistics=STATISTICS) -> ir
     network = kernel.coupling is not None or bool(kernel.stimuli)
     if drivers is None:
         drivers = ("integrate_network",) if network else DRIVERS[:3]
-    functions = _user_functions(kernel_source(kernel))
+    functions = _user_functions(kernel_source(kernel) + "\n" + vector_functions(kernel))
     module = ir.Module(name=f"brainspec kernel {kernel.key}")
     for name in drivers:
         _Translator(module, driver(kernel, name, statistics), functions)

@@ -66,7 +66,10 @@ from dataclasses import dataclass
 from brainspec.backends.inline import inlined_statements
 from brainspec.lower.kernel import KernelSpec, kernel_source
 
-__all__ = ["BLOCK", "DRIVERS", "ENTRY_POINTS", "STATISTICS", "Array", "Driver", "driver"]
+__all__ = [
+    "BLOCK", "DRIVERS", "ENTRY_POINTS", "STATISTICS", "Array", "Driver", "driver",
+    "vector_functions",
+]  # fmt: skip
 
 #: members per block of the block drivers (a multiple of every SIMD width)
 BLOCK = 64
@@ -116,13 +119,37 @@ _SHARE = (("b0", "i64"), ("b1", "i64"))
 
 
 class _FastExp(ast.NodeTransformer):
-    """``exp`` calls as the branch-free ``_vexp`` (loops that call it vectorise)."""
+    """``exp`` calls as the branch-free ``_vexp``, and calls of the model's own functions
+    (``u_<name>``, kept beside the kernel) as their ``_vec_`` copies (see
+    :func:`vector_functions`), so that loops calling them vectorise."""
 
     def visit_Call(self, node: ast.Call) -> ast.Call:
         self.generic_visit(node)
         if isinstance(node.func, ast.Name) and node.func.id == "exp":
             node.func = ast.Name("_vexp", ast.Load())
+        elif isinstance(node.func, ast.Name) and node.func.id.startswith("u_"):
+            node.func = ast.Name(f"_vec_{node.func.id}", ast.Load())
         return node
+
+
+def vector_functions(kernel: KernelSpec) -> str:
+    """The model's own functions of ``kernel``'s source (``u_<name>``) as ``_vec_u_<name>``,
+    calling ``_vexp`` and each other's copies: what the vector loops call (empty if none).
+
+    Examples
+    --------
+    >>> from brainspec import Dynamics
+    >>> from brainspec.lower.program import lower
+    >>> vector_functions(KernelSpec(lower(Dynamics(state_variables={"x": {"equation": "-x"}})),
+    ...                             "Euler"))
+    ''
+    """
+    tree = ast.parse(kernel_source(kernel))
+    own = [f for f in tree.body if isinstance(f, ast.FunctionDef) and f.name.startswith("u_")]
+    for function in own:
+        function.name = f"_vec_{function.name}"
+        _FastExp().visit(function)
+    return "\n\n".join(ast.unparse(f) for f in own)
 
 
 def _written_out(source: str, function: str, arguments, results, prefix, vector=False):

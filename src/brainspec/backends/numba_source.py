@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numba
 
-from brainspec.backends.loops import DRIVERS, STATISTICS, Driver, driver
+from brainspec.backends.loops import DRIVERS, STATISTICS, Driver, driver, vector_functions
 from brainspec.lower.kernel import NAMESPACE_NAMES, KernelSpec, kernel_source
 
 __all__ = ["render_source"]
@@ -84,9 +84,14 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
         "inf, zeros, empty = _np.inf, _np.zeros, _np.empty",
         "# numba caches functions defined in files only",
         '_JIT = {"cache": "__file__" in globals(), "error_model": "numpy"}',
+        '_INLINE = {**_JIT, "inline": "always"}  # the vector loops\' functions: they vectorise',
         "",
     ]
-    body = re.sub(r"^def ", "@_njit(**_JIT)\ndef ", kernel_source(kernel), flags=re.MULTILINE)
+    jitted = r"@_njit(**_JIT)\ndef "
+    body = re.sub(r"^def ", jitted, kernel_source(kernel), flags=re.MULTILINE)
+    vector = re.sub(
+        r"^def ", r"@_njit(**_INLINE)\ndef ", vector_functions(kernel), flags=re.MULTILINE
+    )
     drivers = ("integrate_network",) if network else DRIVERS[:3]
     printed = [line for name in drivers for line in _printed(driver(kernel, name, statistics))]
-    return "\n".join([*header, body, *printed]).rstrip() + "\n"
+    return "\n".join([*header, body, vector, *printed]).rstrip() + "\n"
