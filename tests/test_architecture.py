@@ -86,6 +86,7 @@ def test_the_specification_and_result_classes_act_through_the_facade():
         "SimulationExperiment": ["run", "render", "from_yaml"],
         "Network": ["from_matrices", "list_db", "from_db"],
         "Coupling": ["list_db", "from_db"],
+        "Observation": ["kind"],
         "IntegrationResult": ["plot"],
         "ExplorationResult": ["plot"],
         "ContinuationResult": ["plot"],

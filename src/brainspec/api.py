@@ -139,6 +139,14 @@ def _run(experiment, backend: str = "auto", **options):
     return run_experiment(experiment, backend, **options)
 
 
+# -- observations ----------------------------------------------------------------------------
+@_provides("Observation.kind")
+def _observation_kind(kind):
+    from brainspec.observe.kinds import kind_of
+
+    return kind_of(kind)
+
+
 # -- databases: models, connectomes, couplings ----------------------------------------------------
 @_provides("Dynamics.list_db")
 def _list_models(model_type=None):

@@ -193,3 +193,35 @@ def test_importing_brainspec_does_not_read_the_database():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["0", "0"]
+
+
+def test_a_registered_model_is_found_by_name_like_a_database_model():
+    from brainspec.models import _REGISTERED, register_model
+
+    own = Dynamics(
+        name="TestLeakyIntegrator",
+        model_type="generic",
+        parameters={"tau": {"value": 4.0}},
+        state_variables={"x": {"equation": "(1 - x)/tau", "initial_value": 0.0}},
+    )
+    try:
+        assert register_model(own) == "TestLeakyIntegrator"
+        assert register_model(own.model_copy(deep=True)) == "TestLeakyIntegrator"
+        assert "TestLeakyIntegrator" in list_models()
+        assert "TestLeakyIntegrator" in list_models(model_type="generic")
+        own.parameters["tau"].value = 1.0  # later edits change nothing registered
+        assert Dynamics.from_db("TestLeakyIntegrator").parameters["tau"].value == 4.0
+        assert "TestLeakyIntegrator" in [row["name"] for row in overview().rows]
+        with pytest.raises(SpecError, match="registered with another definition"):
+            register_model(own)
+        exp = SimulationExperiment(
+            dynamics="TestLeakyIntegrator", integration={"duration": 8.0, "step_size": 0.01}
+        )
+        x = exp.run(backend="numpy").integration.data.values[-1].ravel()[0]
+        assert x == pytest.approx(1 - np.exp(-8.0 / 4.0), rel=1e-6)  # Heun, dt 0.01
+    finally:
+        _REGISTERED.pop("TestLeakyIntegrator", None)
+    with pytest.raises(SpecError, match="unknown model 'TestLeakyIntegrator'"):
+        Dynamics.from_db("TestLeakyIntegrator")
+    with pytest.raises(SpecError, match="is in brainspec's database"):
+        register_model(load_model("Lorenz"))

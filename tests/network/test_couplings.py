@@ -182,3 +182,56 @@ def test_difference_coupling_on_a_delayed_ring_by_hand():
         x = x + 0.1 * (s + 0.5 * 2 * (0.0 - x))
         expected.append(x)
     assert np.allclose(data, expected, rtol=1e-12, atol=1e-15)
+
+
+def test_a_registered_coupling_is_found_by_name_and_runs_like_the_object():
+    from brainspec.network import register_coupling
+    from brainspec.network.couplings import _REGISTERED
+    from brainspec.schema import Coupling
+
+    own = Coupling(
+        name="TestCubicDifference",
+        pre_expression="(x_j - x_i)**3",
+        post_expression="a*gx",
+        parameters={"a": {"value": 0.05}},
+    )
+    try:
+        assert register_coupling(own) == "TestCubicDifference"
+        assert register_coupling(own.model_copy(deep=True)) == "TestCubicDifference"
+        assert "TestCubicDifference" in list_couplings()
+        own.parameters["a"].value = 9.0  # later edits change nothing registered
+        found = coupling_from_db("TestCubicDifference", {"a": 0.2})
+        assert found.parameters["a"].value == 0.2 and found.pre_expression == own.pre_expression
+        with pytest.raises(SpecError, match="registered with another definition"):
+            register_coupling(own)
+        with pytest.raises(SpecError, match="has no parameter 'b'"):
+            coupling_from_db("TestCubicDifference", {"b": 1.0})
+
+        model = Dynamics(
+            state_variables={"x": {"equation": "-x + c_glob", "coupling_variable": True}},
+            coupling_inputs={"c_glob": {}},
+        )
+        network = ring(6, k=1).model_copy(update={"initial_values": None})
+        kwargs = {"integration": {"duration": 5.0, "step_size": 0.1}, "network": network}
+        by_name = SimulationExperiment(dynamics=model, coupling="TestCubicDifference", **kwargs)
+        by_object = SimulationExperiment(
+            dynamics=model, coupling=coupling_from_db("TestCubicDifference"), **kwargs
+        )
+        assert by_name.coupling == by_object.coupling
+        a = by_name.run(backend="numpy").integration.data.values
+        b = by_object.run(backend="numpy").integration.data.values
+        np.testing.assert_array_equal(a, b)
+    finally:
+        _REGISTERED.pop("TestCubicDifference", None)
+    with pytest.raises(SpecError, match="unknown coupling 'TestCubicDifference'"):
+        SimulationExperiment(dynamics=model, coupling="TestCubicDifference")
+
+
+def test_tvb_names_cannot_be_registered_again():
+    from brainspec.network import register_coupling
+    from brainspec.schema import Coupling
+
+    with pytest.raises(SpecError, match="one of TVB's coupling functions"):
+        register_coupling(Coupling(name="Kuramoto", post_expression="gx"))
+    with pytest.raises(SpecError, match="needs a name"):
+        register_coupling(Coupling(post_expression="gx"))

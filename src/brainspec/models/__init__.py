@@ -8,6 +8,7 @@ the literature it follows (with a DOI).
 :func:`list_models` names the models, :func:`load_model` returns a fresh
 :class:`~brainspec.schema.Dynamics` (editing it changes nothing in the database) and
 :func:`overview` a table of them all. Files are read on first use, never on ``import brainspec``.
+:func:`register_model` adds a model of one's own, found by name like the database's.
 
 Classification (``model_type``)
 -------------------------------
@@ -58,7 +59,7 @@ from brainspec.errors import SpecError, did_you_mean
 if TYPE_CHECKING:
     from brainspec.schema.dynamics import Dynamics
 
-__all__ = ["ModelTable", "list_models", "load_model", "overview"]
+__all__ = ["ModelTable", "list_models", "load_model", "overview", "register_model"]
 
 _COLUMNS = ("name", "type", "states", "parameters", "reference")
 
@@ -77,9 +78,19 @@ def _files() -> dict[str, Any]:
     }
 
 
-@functools.cache
+#: name -> the data of a model of one's own (:func:`register_model`)
+_REGISTERED: dict[str, dict[str, Any]] = {}
+
+
 def _plain(name: str) -> dict[str, Any]:
-    """The plain data of one model file, parsed once (never handed out: copies are)."""
+    """The plain data of a registered model or a model file (never handed out: copies are)."""
+    registered = _REGISTERED.get(name)
+    return registered if registered is not None else _file_data(name)
+
+
+@functools.cache
+def _file_data(name: str) -> dict[str, Any]:
+    """The plain data of one model file, parsed once."""
     from brainspec.io.yaml import load_yaml
 
     text = _files()[name].read_text(encoding="utf-8")
@@ -90,12 +101,52 @@ def _plain(name: str) -> dict[str, Any]:
 
 
 def _known(name: str) -> str:
-    files = _files()
-    if name not in files:
+    names = _files().keys() | _REGISTERED.keys()
+    if name not in names:
         raise SpecError(
-            f"unknown model '{name}'{did_you_mean(name, files)}",
+            f"unknown model '{name}'{did_you_mean(name, names)}",
             hint="Dynamics.list_db() lists the models",
         )
+    return name
+
+
+def register_model(dynamics: Dynamics) -> str:
+    """Add a model of one's own under its ``name``: :func:`load_model`, ``Dynamics.from_db``,
+    :func:`list_models` and an experiment's ``dynamics: <name>`` then find it.
+
+    The model's data is copied (editing the object later changes nothing registered).
+    Registering the same definition again is a no-op; a database model's name or another
+    definition's is refused. A specification holds its model in full, so a file written with
+    it loads anywhere; only a name needs the registration.
+
+    Examples
+    --------
+    >>> from brainspec import Dynamics
+    >>> register_model(Dynamics(name="DocDecay", state_variables={"x": {"equation": "-x"}}))
+    'DocDecay'
+    >>> "DocDecay" in list_models() and list(load_model("DocDecay").state_variables)
+    ['x']
+    >>> _ = _REGISTERED.pop("DocDecay")  # leave the registry as it was
+    >>> register_model(load_model("JansenRit"))
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: model 'JansenRit' is in brainspec's database
+      hint: give your model another name
+    """
+    name = dynamics.name
+    if not name:
+        raise SpecError("a registered model needs a name", hint="set Dynamics(name=...)")
+    if name in _files():
+        raise SpecError(
+            f"model '{name}' is in brainspec's database", hint="give your model another name"
+        )
+    data = dynamics.to_data()
+    if _REGISTERED.get(name, data) != data:
+        raise SpecError(
+            f"model '{name}' is registered with another definition",
+            hint="give the new model another name",
+        )
+    _REGISTERED[name] = data
     return name
 
 
@@ -107,7 +158,7 @@ def list_models(model_type: str | None = None) -> list[str]:
     >>> list_models(model_type="phase_oscillator")
     ['Kuramoto']
     """
-    names = sorted(_files())
+    names = sorted(_files().keys() | _REGISTERED.keys())
     if model_type is None:
         return names
     types = {_plain(n).get("model_type") for n in names}

@@ -10,7 +10,8 @@ Everything returns plain :mod:`brainspec.schema` objects (:class:`~brainspec.sch
   :func:`small_world`, :func:`random`, :func:`complete`;
 - by name: :func:`list_db`, :func:`from_db`, :data:`DATASETS` (TVB's connectivities through
   the optional ``tvb-data`` package, and a generated demo);
-- TVB's coupling functions: :func:`list_couplings`, :func:`coupling_from_db`;
+- coupling functions (TVB's, and one's own): :func:`list_couplings`, :func:`coupling_from_db`,
+  :func:`register_coupling`;
 - for engines: :func:`delays_in_steps`, :func:`edges`, :func:`distances`.
 
 Examples
@@ -25,7 +26,12 @@ Examples
 
 from brainspec.network.bids import from_bids
 from brainspec.network.connectome import Edges, delays_in_steps, distances, edges, from_matrices
-from brainspec.network.couplings import COUPLINGS, coupling_from_db, list_couplings
+from brainspec.network.couplings import (
+    COUPLINGS,
+    coupling_from_db,
+    list_couplings,
+    register_coupling,
+)
 from brainspec.network.datasets import DATASETS, Dataset, from_db, list_db
 from brainspec.network.generators import (
     circle_positions,
@@ -57,6 +63,7 @@ __all__ = [
     "from_tvb_zip",
     "lattice",
     "list_couplings",
+    "register_coupling",
     "list_db",
     "random",
     "read_tvb_zip",

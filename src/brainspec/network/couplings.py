@@ -55,6 +55,7 @@ brainspec.errors.SpecError: unknown coupling 'Liner' (did you mean 'Linear'?)
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
@@ -64,7 +65,7 @@ from brainspec.errors import SpecError, did_you_mean
 if TYPE_CHECKING:
     from brainspec.schema.network import Coupling
 
-__all__ = ["COUPLINGS", "coupling_from_db", "list_couplings"]
+__all__ = ["COUPLINGS", "coupling_from_db", "list_couplings", "register_coupling"]
 
 _DOCS = "https://docs.thevirtualbrain.org/api/tvb.simulator.html (tvb.simulator.coupling)"
 
@@ -231,24 +232,69 @@ COUPLINGS: dict[str, dict[str, Any]] = {
 }
 
 
-def list_couplings() -> list[str]:
-    """The sorted names of the coupling functions in :data:`COUPLINGS`.
+#: name -> the data of a coupling of one's own (:func:`register_coupling`)
+_REGISTERED: dict[str, dict[str, Any]] = {}
+
+
+def register_coupling(coupling: Coupling) -> str:
+    """Add a coupling of one's own under its ``name``: :func:`coupling_from_db`,
+    ``Coupling.from_db`` and an experiment's ``coupling: <name>`` then find it.
+
+    The coupling's data is copied (editing the object later changes nothing registered).
+    Registering the same definition again is a no-op; a name that TVB's functions or another
+    definition hold is refused. A specification holds its coupling in full, so a file written
+    with it loads anywhere; only a name needs the registration.
 
     Examples
     --------
-    >>> len(list_couplings())
-    8
+    >>> from brainspec.schema import Coupling
+    >>> register_coupling(Coupling(name="DocSquared", pre_expression="x_j**2",
+    ...                            post_expression="a*gx", parameters={"a": {"value": 0.1}}))
+    'DocSquared'
+    >>> coupling_from_db("DocSquared", {"a": 0.2}).parameters["a"].value
+    0.2
+    >>> _ = _REGISTERED.pop("DocSquared")  # leave the registry as it was
+    >>> register_coupling(Coupling(name="Linear"))
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: coupling 'Linear' is one of TVB's coupling functions
+      hint: give your coupling another name
     """
-    return sorted(COUPLINGS)
+    name = coupling.name
+    if not name:
+        raise SpecError("a registered coupling needs a name", hint="set Coupling(name=...)")
+    if name in COUPLINGS:
+        raise SpecError(
+            f"coupling {name!r} is one of TVB's coupling functions",
+            hint="give your coupling another name",
+        )
+    data = coupling.to_data()
+    if _REGISTERED.get(name, data) != data:
+        raise SpecError(
+            f"coupling {name!r} is registered with another definition",
+            hint="give the new coupling another name",
+        )
+    _REGISTERED[name] = data
+    return name
 
 
+def list_couplings() -> list[str]:
+    """The sorted names of the coupling functions: TVB's (:data:`COUPLINGS`) and those
+    registered with :func:`register_coupling`.
+
+    Examples
+    --------
+    >>> "Linear" in list_couplings()
+    True
+    """
+    return sorted(COUPLINGS.keys() | _REGISTERED.keys())
 def coupling_from_db(name: str, parameters: Mapping[str, float] | None = None) -> Coupling:
     """A fresh :class:`~brainspec.schema.Coupling` of a TVB coupling function.
 
     Parameters
     ----------
     name
-        One of :func:`list_couplings` (TVB's class name).
+        One of :func:`list_couplings` (TVB's class name, or a registered coupling's).
     parameters
         ``name -> value`` overriding the defaults (the default stays in ``Parameter.default``).
 
@@ -271,13 +317,19 @@ def coupling_from_db(name: str, parameters: Mapping[str, float] | None = None) -
     """
     from brainspec.schema.network import Coupling
 
-    entry = COUPLINGS.get(name)
-    if entry is None:
+    if name in _REGISTERED:
+        entry = copy.deepcopy(_REGISTERED[name])
+    elif name in COUPLINGS:
+        entry = copy.deepcopy(COUPLINGS[name])
+        entry["name"] = name
+        entry["description"] = f"{entry['description']} After TVB's {name} ({_DOCS})."
+    else:
+        names = list_couplings()
         raise SpecError(
-            f"unknown coupling {name!r}{did_you_mean(name, COUPLINGS)}",
-            hint="list_couplings() names them: " + ", ".join(list_couplings()),
+            f"unknown coupling {name!r}{did_you_mean(name, names)}",
+            hint="list_couplings() names them: " + ", ".join(names),
         )
-    params = {key: dict(value) for key, value in entry["parameters"].items()}
+    params = entry.setdefault("parameters", {})
     for key, value in (parameters or {}).items():
         if key not in params:
             raise SpecError(
@@ -293,10 +345,4 @@ def coupling_from_db(name: str, parameters: Mapping[str, float] | None = None) -
                 f"coupling {name!r}: parameter {key!r} must be a finite number; got {value!r}"
             )
         params[key]["value"] = number
-    return Coupling(
-        name=name,
-        description=f"{entry['description']} After TVB's {name} ({_DOCS}).",
-        pre_expression=entry["pre_expression"],
-        post_expression=entry["post_expression"],
-        parameters=params,
-    )
+    return Coupling.model_validate(entry)

@@ -4,6 +4,8 @@
 - :mod:`~brainspec.observe.bold`: the Balloon-Windkessel model, :func:`bold_signal`,
   :func:`bold_steady_state`;
 - :mod:`~brainspec.observe.fc`: :func:`functional_connectivity`;
+- :mod:`~brainspec.observe.kinds`: the registry of observation kinds (:func:`register`,
+  :func:`kind_of`, :data:`KINDS`);
 - :mod:`~brainspec.observe.observe`: :func:`observe` evaluates an experiment's observations.
 
 Examples
@@ -24,11 +26,14 @@ from brainspec.observe.bold import (
 )
 from brainspec.observe.fc import correlation_matrix, functional_connectivity
 from brainspec.observe.monitors import period_steps, raw, sample_rows, subsample, temporal_average
-from brainspec.observe.observe import ObservationResult, evaluate_expression, observe
+from brainspec.observe.expressions import evaluate_expression
+from brainspec.observe.kinds import KINDS, kind_of, register
+from brainspec.observe.observe import ObservationResult, observe
 
 __all__ = [
     "DEFAULTS",
     "FIELD_STRENGTHS",
+    "KINDS",
     "ObservationResult",
     "balloon_parameters",
     "bold_equation",
@@ -37,9 +42,11 @@ __all__ = [
     "correlation_matrix",
     "evaluate_expression",
     "functional_connectivity",
+    "kind_of",
     "observe",
     "period_steps",
     "raw",
+    "register",
     "sample_rows",
     "subsample",
     "temporal_average",

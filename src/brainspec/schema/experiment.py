@@ -169,6 +169,9 @@ class SimulationExperiment(SpecModel):
     """A model together with everything needed to run it.
 
     ``SimulationExperiment(dynamics=d).dynamics is d``: the experiment holds the object itself.
+    ``dynamics`` may also be a model's name and ``coupling`` a coupling function's (the
+    database's, TVB's or registered ones: :func:`brainspec.models.register_model`,
+    :func:`brainspec.network.register_coupling`); the experiment then holds a fresh copy.
 
     Examples
     --------
@@ -177,6 +180,9 @@ class SimulationExperiment(SpecModel):
     ...                            state_variables={"x": {"equation": "-x"}}))
     >>> list(exp.to_data())[:4]
     ['id', 'model', 'dynamics', 'integration']
+    >>> named = SimulationExperiment(dynamics="JansenRit", coupling="SigmoidalJansenRit")
+    >>> named.dynamics.name, named.coupling.post_expression
+    ('JansenRit', 'a*gx')
     """
 
     id: int = 1
@@ -189,6 +195,20 @@ class SimulationExperiment(SpecModel):
     observations: dict[str, Observation] = Field(default_factory=dict)
     explorations: dict[str, Exploration] = Field(default_factory=dict)
     continuations: dict[str, Continuation] = Field(default_factory=dict)
+
+    @field_validator("dynamics", mode="before")
+    @classmethod
+    def _named_model(cls, dynamics: Any) -> Any:
+        """A model's name stands for a fresh copy of it (database or registered)."""
+        return behaviour("Dynamics.from_db")(dynamics) if isinstance(dynamics, str) else dynamics
+
+    @field_validator("coupling", mode="before")
+    @classmethod
+    def _named_coupling(cls, coupling: Any) -> Any:
+        """A coupling's name stands for it with its defaults (TVB's or registered)."""
+        if isinstance(coupling, str):
+            return behaviour("Coupling.from_db")(coupling, None)
+        return coupling
 
     @model_validator(mode="before")
     @classmethod

@@ -192,7 +192,8 @@ class Coupling(SpecModel):
 
     @classmethod
     def list_db(cls) -> list[str]:
-        """TVB's coupling functions: Difference, HyperbolicTangent, ..., SigmoidalJansenRit.
+        """TVB's coupling functions (Difference, HyperbolicTangent, ..., SigmoidalJansenRit) and
+        those registered with :func:`brainspec.network.register_coupling`.
 
         Examples
         --------
@@ -203,7 +204,7 @@ class Coupling(SpecModel):
 
     @classmethod
     def from_db(cls, name: str, parameters: dict[str, float] | None = None) -> Coupling:
-        """A fresh TVB coupling with TVB's defaults, ``parameters`` overriding them.
+        """A fresh TVB (or registered) coupling with its defaults, ``parameters`` overriding them.
 
         Examples
         --------

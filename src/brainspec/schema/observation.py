@@ -3,7 +3,9 @@
 Kinds: ``raw`` (every step), ``subsample`` (every ``period``), ``temporal_average`` (the mean
 over each ``period``), ``bold`` (the Balloon-Windkessel BOLD signal sampled every ``period`` = TR,
 driven by ``expression`` or the first variable of interest), and ``functional_connectivity``
-(the correlation across nodes of the observation named by ``source``). An observation with
+(the correlation across nodes of the observation named by ``source``); ``kind`` is checked
+against the registry of :mod:`brainspec.observe.kinds`, which may hold kinds of one's own
+(``kind=`` also takes such a kind object, which is then registered). An observation with
 ``imaging_modality: BOLD`` is of kind ``bold``.
 
 Examples
@@ -18,32 +20,36 @@ True
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from brainspec.errors import SpecError
-from brainspec.schema.base import SpecModel
+from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.dynamics import Parameter
 
-__all__ = ["OBSERVATION_KINDS", "Observation"]
-
-OBSERVATION_KINDS = ("raw", "subsample", "temporal_average", "bold", "functional_connectivity")
+__all__ = ["Observation"]
 
 
 class Observation(SpecModel):
     """One observation of the simulated states (see the module docstring)."""
 
     name: str | None = None
-    kind: (
-        Literal["raw", "subsample", "temporal_average", "bold", "functional_connectivity"] | None
-    ) = None
+    kind: str | None = None
     imaging_modality: str | None = None
     period: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
     variables: list[str] | None = None
     expression: str | None = None
     source: str | None = None
     parameters: dict[str, Parameter] = Field(default_factory=dict)
+
+    @field_validator("kind", mode="before")
+    @classmethod
+    def _registered(cls, kind: Any) -> Any:
+        """A kind object is registered and stands for its name; a name must be registered."""
+        if kind is None:
+            return None
+        return behaviour("Observation.kind")(kind).name
 
     @model_validator(mode="after")
     def _kind(self) -> Observation:
@@ -60,7 +66,7 @@ class Observation(SpecModel):
                 f"imaging_modality '{self.imaging_modality}' is not supported",
                 hint="use 'BOLD', or leave it out",
             )
-        if self.kind in ("subsample", "temporal_average", "bold") and self.period is None:
+        if behaviour("Observation.kind")(self.kind).needs_period and self.period is None:
             raise SpecError(f"a {self.kind} observation needs a period (ms)")
         for key, param in self.parameters.items():
             if param.name is None:

@@ -1,0 +1,236 @@
+"""The registry of observation kinds: what ``Observation.kind`` may name and how each is computed.
+
+An observation kind is an object with
+
+- ``name`` (``str``): what ``Observation(kind=...)`` and YAML files call it;
+- ``needs_period`` (``bool``): whether an observation of this kind must give a ``period``;
+- ``derived`` (``bool``): whether it is computed from another observation (its ``source``)
+  rather than from the states; then ``default_source(observations)`` names the observation
+  read when ``source`` is not given (``None``: the raw variables of interest);
+- ``compute(context, name, observation, source)``: the :class:`xarray.DataArray` of one
+  observation, from an :class:`~brainspec.observe.context.ObservationContext` and, for a
+  derived kind, the source's DataArray.
+
+The built-in kinds are ``raw``, ``subsample``, ``temporal_average`` (:class:`Monitor`),
+``bold`` (:class:`Bold`) and ``functional_connectivity`` (:class:`FunctionalConnectivity`).
+:func:`register` adds a kind object (``Observation(kind=obj)`` registers it too); the schema
+checks every ``Observation.kind`` against this registry (:func:`kind_of`). A specification
+names its kinds, so a process that reads it (a Dask worker, a later session) must register a
+custom kind before it loads the file.
+
+Examples
+--------
+>>> sorted(KINDS)
+['bold', 'functional_connectivity', 'raw', 'subsample', 'temporal_average']
+>>> kind_of("bold").needs_period, kind_of("functional_connectivity").derived
+(True, True)
+>>> kind_of("fc_")
+Traceback (most recent call last):
+...
+brainspec.errors.SpecError: unknown observation kind 'fc_'
+  hint: the kinds are bold, functional_connectivity, raw, subsample, temporal_average; brainspec.observe.register adds one
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+
+from brainspec.errors import SpecError, did_you_mean
+from brainspec.observe.bold import bold_signal
+from brainspec.observe.context import TIME_IN_SECONDS
+from brainspec.observe.expressions import evaluate_expression
+from brainspec.observe.fc import functional_connectivity
+from brainspec.observe.monitors import raw, subsample, temporal_average
+from brainspec.symbolic.modes import element
+
+__all__ = [
+    "KINDS",
+    "Bold",
+    "FunctionalConnectivity",
+    "Monitor",
+    "interest_series",
+    "kind_of",
+    "register",
+]
+
+
+class Monitor:
+    """A sampling of chosen state variables: ``raw``, ``subsample`` or ``temporal_average``.
+
+    ``sample(values, times, period, dt)`` returns the sampled times and values; dims
+    ``(time, node)`` for one variable, ``(time, variable, node)`` for several (default: the
+    variables of interest).
+    """
+
+    derived = False
+
+    def __init__(self, name: str, sample, needs_period: bool):
+        self.name = name
+        self.needs_period = needs_period
+        self._sample = sample
+
+    def compute(self, context, name, observation, source=None):
+        variables = observation.variables or context.interest
+        return self.series(context, name, variables, observation.period)
+
+    def series(self, context, name, variables, period):
+        """The DataArray of ``variables`` sampled with ``period``."""
+        variables, picked = context.pick(name, variables)
+        times, values = self._sample(picked, context.times, period, context.dt)
+        attrs = {"kind": self.name, "period": -1.0 if period is None else float(period)}
+        if len(variables) == 1:
+            attrs["variable"] = variables[0]
+            return context.label(name, values[:, 0], ["time", "node"], times, attrs)
+        array = context.label(name, values, ["time", "variable", "node"], times, attrs)
+        return array.assign_coords(variable=list(variables))
+
+
+class Bold:
+    """The Balloon-Windkessel BOLD signal sampled every ``period`` (the TR), dims
+    ``(time, node)``; driven by ``expression`` of the states (default: the first variable of
+    interest, summed over modes), parameters from ``parameters`` (see
+    :mod:`brainspec.observe.bold`)."""
+
+    name = "bold"
+    needs_period = True
+    derived = False
+
+    def compute(self, context, name, observation, source=None):
+        text = observation.expression or context.interest[0]
+        d = context.dynamics
+        if d is not None and d.number_of_modes > 1 and not observation.expression:
+            text = f"mode_sum({element(context.interest[0])[0]})"  # one drive per node
+        where = f"observation '{name}'"
+        z = evaluate_expression(text, context.trace, context.states, where=where, dynamics=d)
+        params = {key: _values(p) for key, p in observation.parameters.items()}
+        to_ms = TIME_IN_SECONDS[context.scale] * 1e3
+        try:
+            times, values = bold_signal(
+                z,
+                context.dt * to_ms,
+                observation.period * to_ms,
+                times=context.times * to_ms,
+                **params,
+            )
+        except SpecError as err:
+            raise SpecError(f"{where}: {err.message}", hint=err.hint) from None
+        attrs = {
+            "kind": "bold",
+            "period": float(observation.period),
+            "expression": text,
+            "units": "" if "V0" in params else "%",
+            "parameters": json.dumps({k: np.asarray(v).tolist() for k, v in params.items()}),
+        }
+        return context.label(name, values, ["time", "node"], times / to_ms, attrs)
+
+
+class FunctionalConnectivity:
+    """The correlation across nodes of the observation named by ``source`` (default: the first
+    BOLD observation, else the raw variables of interest), dims ``(node, node_)``;
+    ``parameters: {discard: {value: ms}}`` drops an initial period."""
+
+    name = "functional_connectivity"
+    needs_period = False
+    derived = True
+
+    def default_source(self, observations) -> str | None:
+        return next((n for n, o in observations.items() if o.kind == "bold"), None)
+
+    def compute(self, context, name, observation, source):
+        params = dict(observation.parameters)
+        discard = params.pop("discard", None)
+        if params:
+            unknown = next(iter(params))
+            raise SpecError(
+                f"observation '{name}': unknown parameter '{unknown}'"
+                f"{did_you_mean(unknown, ['discard'])}",
+                hint="a functional connectivity takes only 'discard' (time to drop at the start)",
+            )
+        data = functional_connectivity(source, discard=0.0 if discard is None else discard.value)
+        data.attrs.update(kind=self.name, source=source.name)
+        data.name = name
+        return data
+
+
+def _every_row(values, times, period, dt):
+    return raw(values, times)
+
+
+_RAW = Monitor("raw", _every_row, needs_period=False)
+
+
+def interest_series(context):
+    """The raw trace of the variables of interest, named ``raw``: a derived kind's default
+    source."""
+    return _RAW.series(context, "raw", context.interest, None)
+
+
+def _values(param) -> Any:
+    value = param.value
+    return np.asarray(value, dtype=float)[:, None] if isinstance(value, list) else float(value)
+
+
+KINDS: dict[str, Any] = {}
+
+
+def register(kind) -> str:
+    """Add ``kind`` (see the module docstring) to :data:`KINDS`; its name.
+
+    Registering the same object again is a no-op; a taken name with another object is refused.
+
+    Examples
+    --------
+    >>> register(KINDS["raw"])
+    'raw'
+    >>> register(object())
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: an observation kind needs name, needs_period, derived, compute
+      hint: see brainspec.observe.kinds for what each means
+    """
+    name = getattr(kind, "name", None)
+    ok = isinstance(name, str) and name.isidentifier() and callable(getattr(kind, "compute", None))
+    flags = [getattr(kind, flag, None) for flag in ("needs_period", "derived")]
+    ok = ok and all(isinstance(flag, bool) for flag in flags)
+    if ok and kind.derived:
+        ok = callable(getattr(kind, "default_source", None))
+    if not ok:
+        raise SpecError(
+            "an observation kind needs name, needs_period, derived, compute"
+            + (" and default_source" if getattr(kind, "derived", False) is True else ""),
+            hint="see brainspec.observe.kinds for what each means",
+        )
+    taken = KINDS.get(name)
+    if taken is not None and taken is not kind:
+        raise SpecError(
+            f"observation kind '{name}' is taken by {type(taken).__name__}",
+            hint="give the new kind another name",
+        )
+    KINDS[name] = kind
+    return name
+
+
+def kind_of(kind):
+    """The registered kind named ``kind`` (an object is registered first)."""
+    if not isinstance(kind, str):
+        kind = register(kind)
+    found = KINDS.get(kind)
+    if found is None:
+        raise SpecError(
+            f"unknown observation kind '{kind}'{did_you_mean(kind, KINDS)}",
+            hint=f"the kinds are {', '.join(sorted(KINDS))}; brainspec.observe.register adds one",
+        )
+    return found
+
+
+for _kind in (
+    _RAW,
+    Monitor("subsample", subsample, needs_period=True),
+    Monitor("temporal_average", temporal_average, needs_period=True),
+    Bold(),
+    FunctionalConnectivity(),
+):
+    register(_kind)
