@@ -30,7 +30,7 @@ import xarray as xr
 from brainspec._version import __version__
 from brainspec.budget import check_memory
 from brainspec.errors import SpecError
-from brainspec.schema.base import behaviour
+from brainspec.schema.base import behaviour, data_of
 from brainspec.symbolic.modes import element
 
 __all__ = [
@@ -49,7 +49,7 @@ EXPERIMENT_HASH = "experiment_hash"
 
 def spec_hash(experiment) -> str:
     """A short hash of the experiment's specification (identifies what produced a result)."""
-    text = json.dumps(experiment.to_data(), sort_keys=True)
+    text = json.dumps(data_of(experiment), sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -22,6 +22,7 @@ import logging
 
 from brainspec.engine.run import run_integration
 from brainspec.results import ExperimentResult, IntegrationResult
+from brainspec.schema.base import reading
 
 __all__ = ["run_experiment"]
 
@@ -43,10 +44,11 @@ def run_experiment(
     ``client`` (a ``dask.distributed.Client``) runs the explorations' chunks on a cluster;
     ``store`` (a Zarr path) streams them to disk and resumes an interrupted sweep.
     """
-    trace, plan, name = run_integration(
-        experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress
-    )
-    integration = IntegrationResult.from_trace(experiment, plan, trace, backend=name)
+    with reading():  # the run reads the specification: serialise it once
+        trace, plan, name = run_integration(
+            experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress
+        )
+        integration = IntegrationResult.from_trace(experiment, plan, trace, backend=name)
     observations = {}
     if experiment.observations:
         from brainspec.observe import observe

@@ -189,7 +189,7 @@ def test_importing_brainspec_does_not_read_the_database():
 
     code = (
         "import brainspec, brainspec.models as m; "
-        "print(m._files.cache_info().currsize, m._plain.cache_info().currsize)"
+        "print(m._files.cache_info().currsize, m._file_data.cache_info().currsize)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["0", "0"]

@@ -189,3 +189,29 @@ def test_numba_loop_equals_the_numpy_loop():
         bold_signal(np.full((20000, 1), -5.0), 1.0, 500.0, backend="numba")
     with pytest.raises(SpecError, match="backend"):
         bold_signal(z, 2.0, 400.0, backend="cuda")
+
+
+def test_the_database_model_has_the_hemodynamics_of_the_observation():
+    """Dynamics.from_db("BalloonWindkessel") (Friston 2000's classic signal coefficients) and
+    the BOLD observation (Stephan 2007's revised ones) share the state equations: the model run
+    by the engine with Heun's method equals heun_step iterated by hand."""
+    from brainspec import Dynamics, SimulationExperiment
+    from brainspec.observe.bold import heun_step
+
+    model = Dynamics.from_db("BalloonWindkessel")
+    for name, value in {"kappa": KAPPA, "gamma": GAMMA, "tau": TAU, "alpha": ALPHA, "E0": E0,
+                        "u": 0.4}.items():  # fmt: skip
+        model.parameters[name].value = value
+    h, steps = 0.01, 600
+    exp = SimulationExperiment(
+        dynamics=model,
+        integration={"duration": h * steps, "step_size": h, "method": "heun", "time_scale": "s"},
+    )
+    run = exp.run(backend="numpy").integration.data
+    constants = (KAPPA, GAMMA, 1 / TAU, 1 / ALPHA, 1 / E0, np.log(1 - E0))
+    state, expected = (0.0, 1.0, 1.0, 1.0), []
+    for _ in range(steps):
+        state = heun_step(*state, 0.4, 0.4, h, *constants)
+        expected.append(state)
+    got = run.transpose("time", "variable", ...).values.reshape(steps, 4)
+    np.testing.assert_allclose(got, np.array(expected), rtol=1e-12, atol=1e-14)

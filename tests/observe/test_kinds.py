@@ -35,7 +35,7 @@ class Squared:
     derived = False
 
     def compute(self, context, name, observation, source=None):
-        variables, picked = context.pick(name, context.interest[:1])
+        _, picked = context.pick(name, context.interest[:1])
         return context.label(name, picked[:, 0] ** 2, ["time", "node"], context.times, {})
 
 

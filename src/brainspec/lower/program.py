@@ -42,6 +42,7 @@ from sympy.core.function import AppliedUndef
 
 from brainspec.errors import refuse_deep_nesting
 from brainspec.lower.derivatives import jacobian
+from brainspec.schema.base import data_of
 from brainspec.symbolic.model import TIME, ParsedDynamics
 from brainspec.symbolic.modes import mode_expressions, parameter_shape
 from brainspec.symbolic.parse import called_functions, free_names
@@ -385,7 +386,7 @@ def _structure(dynamics) -> dict:
     def fields(entry):
         return {k: v for k, v in entry.items() if k not in _VALUE_FIELDS}
 
-    data = fields(dynamics.to_data())
+    data = fields(data_of(dynamics))
     for section, entries in data.items():  # name -> entry: drop the entries' value fields
         if isinstance(entries, dict):
             data[section] = {

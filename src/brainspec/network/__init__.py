@@ -63,10 +63,10 @@ __all__ = [
     "from_tvb_zip",
     "lattice",
     "list_couplings",
-    "register_coupling",
     "list_db",
     "random",
     "read_tvb_zip",
+    "register_coupling",
     "ring",
     "small_world",
 ]

@@ -288,6 +288,8 @@ def list_couplings() -> list[str]:
     True
     """
     return sorted(COUPLINGS.keys() | _REGISTERED.keys())
+
+
 def coupling_from_db(name: str, parameters: Mapping[str, float] | None = None) -> Coupling:
     """A fresh :class:`~brainspec.schema.Coupling` of a TVB coupling function.
 

@@ -24,10 +24,10 @@ from brainspec.observe.bold import (
     bold_signal,
     bold_steady_state,
 )
-from brainspec.observe.fc import correlation_matrix, functional_connectivity
-from brainspec.observe.monitors import period_steps, raw, sample_rows, subsample, temporal_average
 from brainspec.observe.expressions import evaluate_expression
+from brainspec.observe.fc import correlation_matrix, functional_connectivity
 from brainspec.observe.kinds import KINDS, kind_of, register
+from brainspec.observe.monitors import period_steps, raw, sample_rows, subsample, temporal_average
 from brainspec.observe.observe import ObservationResult, observe
 
 __all__ = [

@@ -1,63 +1,47 @@
-"""The Balloon-Windkessel Heun loop compiled with numba (optional; same scheme as the numpy loop).
+"""The Balloon-Windkessel loop compiled with numba (optional): each region on its own numbers.
 
-Each region (node, batch member) is integrated on its own with scalar state, so a long run at a
-small step costs nanoseconds per step and region instead of the numpy loop's microseconds per
-step. :func:`available` says whether numba can be imported.
+The step and the signal are :func:`brainspec.observe.bold.heun_step` and
+:func:`~brainspec.observe.bold.signal`, the functions the numpy loop calls on arrays, compiled
+into this loop (``register_jitable``), so the scheme is written once. A long run
+at a small step costs nanoseconds per step and region instead of the numpy loop's microseconds
+per step.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-__all__ = ["available", "integrate"]
+from brainspec.observe.bold import heun_step, signal
+
+__all__ = ["integrate"]
 
 _KERNEL = None
 
 
-def available() -> bool:
-    """Whether numba is installed."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
 def _build():
     import numba
+    from numba.extending import register_jitable
 
-    @numba.njit(cache=True, error_model="numpy")
+    for function in (heun_step, signal):  # the plain functions stay what Python callers get
+        register_jitable(function)
+
+    @numba.njit(error_model="numpy")
     def kernel(z, h, take, n_rows, p):  # pragma: no cover - compiled
         members, n = z.shape
         out = np.empty((members, n_rows))
         for m in range(members):
             inv_ts, inv_tf, inv_to = 1.0 / p[0, m], 1.0 / p[1, m], 1.0 / p[2, m]
-            inv_a, inv_e0, log_e = 1.0 / p[3, m], 1.0 / p[4, m], math.log(1.0 - p[4, m])
+            inv_a, inv_e0, log_e = 1.0 / p[3, m], 1.0 / p[4, m], np.log(1.0 - p[4, m])
             v0, k1, k2, k3 = p[5, m], p[6, m], p[7, m], p[8, m]
             s, f, v, q = 0.0, 1.0, 1.0, 1.0
             zp = z[m, 0]
             slot = 0
             for i in range(n):
                 zn = z[m, i]
-                out_a = math.exp(inv_a * math.log(v))
-                ds1 = zp - inv_ts * s - inv_tf * (f - 1.0)
-                df1 = s
-                dv1 = inv_to * (f - out_a)
-                dq1 = inv_to * (f * (1.0 - math.exp(log_e / f)) * inv_e0 - out_a * q / v)
-                s2, f2, v2, q2 = s + h * ds1, f + h * df1, v + h * dv1, q + h * dq1
-                out_b = math.exp(inv_a * math.log(v2))
-                ds2 = zn - inv_ts * s2 - inv_tf * (f2 - 1.0)
-                df2 = s2
-                dv2 = inv_to * (f2 - out_b)
-                dq2 = inv_to * (f2 * (1.0 - math.exp(log_e / f2)) * inv_e0 - out_b * q2 / v2)
-                s = s + 0.5 * h * (ds1 + ds2)
-                f = f + 0.5 * h * (df1 + df2)
-                v = v + 0.5 * h * (dv1 + dv2)
-                q = q + 0.5 * h * (dq1 + dq2)
+                s, f, v, q = heun_step(s, f, v, q, zp, zn, h, inv_ts, inv_tf, inv_to, inv_a,
+                                       inv_e0, log_e)  # fmt: skip
                 if take[i]:
-                    out[m, slot] = v0 * (k1 * (1.0 - q) + k2 * (1.0 - q / v) + k3 * (1.0 - v))
+                    out[m, slot] = signal(v, q, v0, k1, k2, k3)
                     slot += 1
                 zp = zn
         return out

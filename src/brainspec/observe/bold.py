@@ -54,7 +54,6 @@ from collections.abc import Mapping
 import numpy as np
 
 from brainspec.errors import SimulationError, SpecError, did_you_mean
-from brainspec.observe import _bold_numba
 from brainspec.observe.monitors import period_steps
 
 __all__ = [
@@ -64,6 +63,9 @@ __all__ = [
     "bold_equation",
     "bold_signal",
     "bold_steady_state",
+    "heun_step",
+    "signal",
+    "step_constants",
 ]
 
 #: default hemodynamic and BOLD parameters (seconds, hertz; see the module docstring)
@@ -160,8 +162,18 @@ def bold_equation(v, q, params: Mapping) -> np.ndarray:
     >>> float(bold_equation(1.0, 1.0, balloon_parameters()))
     0.0
     """
-    p = params
-    return p["V0"] * (p["k1"] * (1 - q) + p["k2"] * (1 - q / v) + p["k3"] * (1 - v))
+    return signal(v, q, params["V0"], params["k1"], params["k2"], params["k3"])
+
+
+def signal(v, q, V0, k1, k2, k3):
+    """:func:`bold_equation` with its coefficients spelled out (what the compiled loop calls).
+
+    Examples
+    --------
+    >>> float(signal(1.0, 1.0, 4.0, 2.77, 0.2, 0.5))
+    0.0
+    """
+    return V0 * (k1 * (1 - q) + k2 * (1 - q / v) + k3 * (1 - v))
 
 
 def bold_steady_state(z0, **params):
@@ -199,14 +211,44 @@ def bold_steady_state(z0, **params):
     return bold_equation(v, q, p)
 
 
-def _rhs(s, f, v, q, z, c):
-    """Time derivatives of (s, f, v, q) with precomputed constants ``c``."""
-    outflow = np.exp(c["inv_alpha"] * np.log(v))  # v ** (1/alpha)
-    extraction = 1.0 - np.exp(c["log_1mE0"] / f)  # 1 - (1 - E0) ** (1/f)
-    ds = z - c["inv_tau_s"] * s - c["inv_tau_f"] * (f - 1.0)
-    dv = c["inv_tau_o"] * (f - outflow)
-    dq = c["inv_tau_o"] * (f * extraction * c["inv_E0"] - outflow * q / v)
-    return ds, s, dv, dq
+def heun_step(s, f, v, q, z_start, z_end, h, inv_tau_s, inv_tau_f, inv_tau_o, inv_alpha, inv_E0,
+              log_1mE0):  # fmt: skip
+    """One Heun step of length ``h`` (s) of the hemodynamics, the drive ``z_start`` at its start
+    and ``z_end`` at its end; the new ``(s, f, v, q)``.
+
+    The one statement of the scheme: the numpy loop calls it on arrays of regions, the compiled
+    loop (:mod:`brainspec.observe._bold_numba`) on each region's numbers. The constants are the
+    reciprocals of ``tau_s``, ``tau_f``, ``tau_o``, ``alpha``, ``E0`` and ``log(1 - E0)``.
+
+    Examples
+    --------
+    >>> c = 1 / DEFAULTS["tau_s"], 1 / DEFAULTS["tau_f"], 1 / 0.98, 1 / 0.32, 1 / 0.4, np.log(0.6)
+    >>> [float(x) for x in heun_step(0.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.01, *c)]
+    [0.0, 1.0, 1.0, 1.0]
+    """
+    outflow = np.exp(inv_alpha * np.log(v))  # v ** (1/alpha)
+    ds = z_start - inv_tau_s * s - inv_tau_f * (f - 1.0)
+    dv = inv_tau_o * (f - outflow)
+    dq = inv_tau_o * (f * (1.0 - np.exp(log_1mE0 / f)) * inv_E0 - outflow * q / v)
+    s2, f2, v2, q2 = s + h * ds, f + h * s, v + h * dv, q + h * dq
+    outflow2 = np.exp(inv_alpha * np.log(v2))
+    ds2 = z_end - inv_tau_s * s2 - inv_tau_f * (f2 - 1.0)
+    dv2 = inv_tau_o * (f2 - outflow2)
+    dq2 = inv_tau_o * (f2 * (1.0 - np.exp(log_1mE0 / f2)) * inv_E0 - outflow2 * q2 / v2)
+    half = 0.5 * h
+    return s + half * (ds + ds2), f + half * (s + s2), v + half * (dv + dv2), q + half * (dq + dq2)
+
+
+def step_constants(p: Mapping) -> tuple:
+    """The constants :func:`heun_step` takes, from :func:`balloon_parameters`' result."""
+    return (
+        1.0 / p["tau_s"],
+        1.0 / p["tau_f"],
+        1.0 / p["tau_o"],
+        1.0 / p["alpha"],
+        1.0 / p["E0"],
+        np.log(1.0 - p["E0"]),
+    )
 
 
 def bold_signal(
@@ -268,14 +310,6 @@ def bold_signal(
     steps = np.rint(times / dt_ms).astype(np.int64)
     rows = np.flatnonzero(steps % m == 0)
     p = balloon_parameters(**params)
-    c = {
-        "inv_tau_s": 1.0 / p["tau_s"],
-        "inv_tau_f": 1.0 / p["tau_f"],
-        "inv_tau_o": 1.0 / p["tau_o"],
-        "inv_alpha": 1.0 / p["alpha"],
-        "inv_E0": 1.0 / p["E0"],
-        "log_1mE0": np.log(1.0 - p["E0"]),
-    }
     h = dt_ms * 1e-3
     shape = np.broadcast_shapes(z.shape[1:], *(np.shape(p[k]) for k in DEFAULTS))
     take = np.zeros(n, dtype=bool)
@@ -284,8 +318,10 @@ def bold_signal(
         raise SpecError(f"unknown BOLD backend '{backend}'", hint="use auto, numpy or numba")
     if backend == "auto":
         size = n * int(np.prod(shape, dtype=np.int64))
-        backend = "numba" if size > 10**6 and _bold_numba.available() else "numpy"
+        backend = "numba" if size > 10**6 and _numba_installed() else "numpy"
     if backend == "numba":
+        from brainspec.observe import _bold_numba
+
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             out = _bold_numba.integrate(z, h, take, p, shape)
         if not np.isfinite(out).all():
@@ -297,15 +333,11 @@ def bold_signal(
     out = np.empty((rows.size, *shape))
     slot = 0
     z_prev = z[0]
+    c = step_constants(p)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         for i in range(n):
             z_now = z[i]
-            a = _rhs(s, f, v, q, z_prev, c)
-            b = _rhs(s + h * a[0], f + h * a[1], v + h * a[2], q + h * a[3], z_now, c)
-            s = s + 0.5 * h * (a[0] + b[0])
-            f = f + 0.5 * h * (a[1] + b[1])
-            v = v + 0.5 * h * (a[2] + b[2])
-            q = q + 0.5 * h * (a[3] + b[3])
+            s, f, v, q = heun_step(s, f, v, q, z_prev, z_now, h, *c)
             if take[i]:
                 out[slot] = bold_equation(v, q, p)
                 if not np.isfinite(out[slot]).all():
@@ -315,6 +347,12 @@ def bold_signal(
     if not (np.isfinite(f).all() and np.isfinite(v).all()):
         _diverged(times[-1])
     return times[rows], out
+
+
+def _numba_installed() -> bool:
+    from importlib.util import find_spec
+
+    return find_spec("numba") is not None
 
 
 def _diverged(time_ms: float):

@@ -66,5 +66,3 @@ def _mode_free(text: str, dynamics, where: str):
             hint=f"sum or weight the modes, e.g. mode_sum({first})",
         )
     return per_mode[0]
-
-

@@ -109,8 +109,7 @@ def _order(observations: dict) -> list[str]:
         if source not in observations:
             others = [n for n in names if n != name]
             raise SpecError(
-                f"observation '{name}': unknown source '{source}'"
-                f"{did_you_mean(source, others)}",
+                f"observation '{name}': unknown source '{source}'{did_you_mean(source, others)}",
                 hint=f"source names another observation ({', '.join(others) or 'none'})",
             )
         if source in derived:

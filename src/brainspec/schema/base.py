@@ -22,13 +22,22 @@ brainspec.errors.SpecError: Parameter.value: input should be a valid number, una
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from brainspec.errors import SpecError
 
-__all__ = ["BEHAVIOUR", "SpecModel", "behaviour", "spec_error_from_validation"]
+__all__ = [
+    "BEHAVIOUR",
+    "SpecModel",
+    "behaviour",
+    "data_of",
+    "reading",
+    "spec_error_from_validation",
+]
 
 #: what the specification classes do beyond holding data (parse, run, analyse, plot, render,
 #: load) and how results plot, by ``"Class.method"``: registered by :mod:`brainspec.api`, the
@@ -181,9 +190,52 @@ class SpecModel(BaseModel):
         return out
 
 
+#: ``id -> (object, its data)`` while a :func:`reading` block is open in this thread or task
+_READ: contextvars.ContextVar[dict[int, tuple[Any, dict]] | None] = contextvars.ContextVar(
+    "brainspec_reading", default=None
+)
+
+
+@contextlib.contextmanager
+def reading():
+    """A block in which specifications are read, not changed: :func:`data_of` serialises each
+    object once (a run reads its model's data for the parse cache, the program cache and the
+    result's hash). Per thread and task; nested blocks share the outer one.
+
+    Examples
+    --------
+    >>> from brainspec.schema import Parameter
+    >>> p = Parameter(value=1.0)
+    >>> with reading():
+    ...     data_of(p) is data_of(p)
+    True
+    >>> data_of(p) is data_of(p)
+    False
+    """
+    if _READ.get() is not None:
+        yield
+        return
+    token = _READ.set({})
+    try:
+        yield
+    finally:
+        _READ.reset(token)
+
+
+def data_of(model: SpecModel) -> dict[str, Any]:
+    """``model.to_data()``, computed once per :func:`reading` block (never mutate the result)."""
+    seen = _READ.get()
+    if seen is None:
+        return model.to_data()
+    entry = seen.get(id(model))
+    if entry is None:
+        entry = seen[id(model)] = (model, model.to_data())  # the object keeps its id taken
+    return entry[1]
+
+
 def _plain(value: Any) -> Any:
     if isinstance(value, SpecModel):
-        return value.to_data()
+        return data_of(value)
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

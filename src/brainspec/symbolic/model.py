@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING
 import sympy
 
 from brainspec.errors import SpecError
+from brainspec.schema.base import data_of
 from brainspec.symbolic.modes import MODE_FUNCTIONS
 from brainspec.symbolic.parse import called_functions, free_names, parse_expression
 
@@ -93,7 +94,7 @@ def parse_dynamics(dynamics: Dynamics) -> ParsedDynamics:
     brainspec.SpecError
         For the first problem found, naming the model, the entry and the equation.
     """
-    return _parsed(dynamics, json.dumps(dynamics.to_data()))
+    return _parsed(dynamics, json.dumps(data_of(dynamics)))
 
 
 def parse_scalar(dynamics: Dynamics) -> ParsedDynamics:
@@ -101,7 +102,7 @@ def parse_scalar(dynamics: Dynamics) -> ParsedDynamics:
     :func:`brainspec.symbolic.modes.expand_modes`)."""
     from brainspec.symbolic.modes import expand_modes
 
-    text = json.dumps(dynamics.to_data())
+    text = json.dumps(data_of(dynamics))
     if text not in _SCALAR:
         _remember(_SCALAR, text, expand_modes(_parsed(dynamics, text), dynamics))
     return _SCALAR[text]
