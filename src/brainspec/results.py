@@ -53,6 +53,18 @@ def spec_hash(experiment) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _member_coords(members) -> dict[str, Any]:
+    """The coordinates of an exploration's member dims (pandas Indexes: see
+    _time_coordinate); a zip exploration's axes are coordinates of its one ``member`` dim."""
+    coords: dict[str, Any] = {}
+    for dim, values in members.coords.items():
+        if members.dims == ("member",):
+            coords[dim] = ("member", pd.Index(list(values)))
+        else:
+            coords[dim] = pd.Index(list(values), name=dim)
+    return coords
+
+
 def _label_states(experiment, plan, values: np.ndarray, leading: list[str]):
     """Dims and coordinates of ``values`` ``(*leading, n_states, n_nodes)``: the states become
     ``variable`` (and ``mode`` for a model with modes, last), a single node loses its dim.
@@ -117,6 +129,23 @@ class IntegrationResult:
         """The unit of each variable."""
         return json.loads(self.data.attrs.get("units", "{}"))
 
+    def add_observations(self, members, arrays: dict, failures: dict) -> None:
+        """Hold the members' observations (``name -> DataArray`` with the members on a last
+        ``batch`` dim) with the exploration's axes as their first dims, and ``name ->
+        reason`` for those that could not be computed."""
+        coords = _member_coords(members)
+        for name, array in arrays.items():
+            inner = [d for d in array.dims if d != "batch"]
+            values = array.transpose("batch", *inner).values
+            values = values.reshape(*members.shape, *values.shape[1:])
+            inner_coords = {k: v for k, v in array.coords.items() if "batch" not in v.dims}
+            labelled = xr.DataArray(
+                values, dims=[*members.dims, *inner], coords={**coords, **inner_coords},
+                attrs={**array.attrs, "exploration": self.name}, name=name,
+            )  # fmt: skip
+            self.observations[name] = labelled
+        self.observation_failures.update(failures)
+
     def plot(self, **kwargs):
         """One panel per variable against time, labelled with names and units; returns the Figure
         (:func:`brainspec.plot.timeseries.plot_integration`)."""
@@ -135,19 +164,19 @@ class ExplorationResult:
     name: str
     data: xr.DataArray
     failures: list[dict] = field(default_factory=list)
+    observations: dict[str, xr.DataArray] = field(default_factory=dict)
+    observation_failures: dict[str, str] = field(default_factory=dict)
 
     @classmethod
-    def assemble(cls, experiment, exploration, members, data, failures, plan) -> ExplorationResult:
+    def assemble(
+        cls, experiment, exploration, members, data, failures, plan, seed=None
+    ) -> ExplorationResult:
         """Label the members' kept data ``(n_members, rows, states, nodes)``; ``plan`` is the
-        :class:`~brainspec.lower.plan.RunPlan` of one member (its states and recorded times)."""
+        :class:`~brainspec.lower.plan.RunPlan` of one member (its states and recorded times),
+        ``seed`` the noise seed the members drew with."""
         data = data.reshape(*members.shape, *data.shape[1:])
-        coords: dict[str, Any] = {}
-        for dim, values in members.coords.items():  # pandas Indexes: see _time_coordinate
-            if members.dims == ("member",):
-                coords[dim] = ("member", pd.Index(list(values)))
-            else:
-                coords[dim] = pd.Index(list(values), name=dim)
-        if exploration.reductions:
+        coords = _member_coords(members)
+        if not exploration.keeps_trace:
             inner, inner_coord = (
                 "reduction",
                 pd.Index(list(exploration.reductions), name="reduction"),
@@ -165,6 +194,8 @@ class ExplorationResult:
             "exploration": exploration.name,
             "mode": exploration.mode,
             "keep": json.dumps(exploration.keep),
+            "noise": exploration.noise,
+            "seed": -1 if seed is None else int(seed),
             "failed_members": len(failures),
             "spec_hash": spec_hash(experiment),
             "units": json.dumps({s: d.state_variables[s].unit for s in states}),
@@ -177,6 +208,23 @@ class ExplorationResult:
         """The unit of each variable."""
         return json.loads(self.data.attrs.get("units", "{}"))
 
+    def add_observations(self, members, arrays: dict, failures: dict) -> None:
+        """Hold the members' observations (``name -> DataArray`` with the members on a last
+        ``batch`` dim) with the exploration's axes as their first dims, and ``name ->
+        reason`` for those that could not be computed."""
+        coords = _member_coords(members)
+        for name, array in arrays.items():
+            inner = [d for d in array.dims if d != "batch"]
+            values = array.transpose("batch", *inner).values
+            values = values.reshape(*members.shape, *values.shape[1:])
+            inner_coords = {k: v for k, v in array.coords.items() if "batch" not in v.dims}
+            labelled = xr.DataArray(
+                values, dims=[*members.dims, *inner], coords={**coords, **inner_coords},
+                attrs={**array.attrs, "exploration": self.name}, name=name,
+            )  # fmt: skip
+            self.observations[name] = labelled
+        self.observation_failures.update(failures)
+
     def plot(self, overlay: bool = False, **kwargs):
         """Every member on shared axes (``overlay=True``), a grid, or a heatmap of a reduction
         (:func:`brainspec.plot.exploration.plot_exploration`)."""
@@ -185,13 +233,18 @@ class ExplorationResult:
 
 @dataclass
 class ExperimentResult:
-    """Everything an experiment run produced: ``.integration``, ``.observations``, ``.explorations``."""
+    """Everything an experiment run produced: ``.integration``, ``.observations``, ``.explorations``.
+
+    ``observation_failures`` names each observation that could not be computed, with the
+    reason and what to change; the integration and the other observations are still here.
+    """
 
     experiment: Any
     integration: IntegrationResult
     explorations: dict[str, Any] = field(default_factory=dict)
     observations: dict[str, Any] = field(default_factory=dict)
     continuations: dict[str, Any] = field(default_factory=dict)
+    observation_failures: dict[str, str] = field(default_factory=dict)
 
     def save(self, path: str | Path) -> Path:
         """Write the integration to NetCDF (or Zarr, for a ``.zarr`` path) with the experiment's

@@ -49,12 +49,14 @@ def run_experiment(
             experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress
         )
         integration = IntegrationResult.from_trace(experiment, plan, trace, backend=name)
-    observations = {}
+    observations, failed = {}, {}
     if experiment.observations:
-        from brainspec.observe import observe
+        from brainspec.observe.observe import results
+        from brainspec.observe.stream import ObservationStream
 
-        states = plan.kernel.program.states
-        observations = observe(experiment, trace, plan.times(), plan.dt, states=states)
+        stream = ObservationStream(experiment, plan.dt, trace.shape[2], plan.kernel.program.states)
+        stream(0, trace, plan.times())
+        observations, failed = results(experiment, stream.finish()), stream.failures
     explorations = {}
     if experiment.explorations:
         from brainspec.explore.execute import run_exploration
@@ -63,7 +65,7 @@ def run_experiment(
             log.info("running exploration %s", exploration)
             explorations[exploration] = run_exploration(
                 experiment, exploration, backend=backend, client=client, store=store,
-                progress=progress,
+                progress=progress, seed=plan.seed,
             )  # fmt: skip
     continuations = {}
     if experiment.continuations:
@@ -76,5 +78,6 @@ def run_experiment(
         integration=integration,
         explorations=explorations,
         observations=observations,
+        observation_failures=failed,
         continuations=continuations,
     )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -215,3 +217,20 @@ def test_the_database_model_has_the_hemodynamics_of_the_observation():
         expected.append(state)
     got = run.transpose("time", "variable", ...).values.reshape(steps, 4)
     np.testing.assert_allclose(got, np.array(expected), rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_pieces_fed_one_after_the_other_equal_the_whole_series(backend):
+    from brainspec.observe.bold import Hemodynamics
+
+    if backend == "numba":
+        pytest.importorskip("numba")
+    rng = np.random.default_rng(8)
+    z = 0.3 + 0.05 * rng.standard_normal((3000, 3, 2))
+    times = np.arange(1, 3001) * 2.0
+    whole = bold_signal(z, 2.0, 400.0, backend=backend, tau_o=1.1)
+    blood = Hemodynamics(2.0, 400.0, backend=backend, tau_o=1.1)
+    cuts = [0, 1, 777, 778, 2000, 3000]  # pieces of one row, and not aligned with the TR
+    parts = [blood.feed(z[a:b], times[a:b]) for a, b in itertools.pairwise(cuts)]
+    np.testing.assert_array_equal(np.concatenate([t for t, _ in parts]), whole[0])
+    np.testing.assert_array_equal(np.concatenate([y for _, y in parts]), whole[1])

@@ -56,6 +56,24 @@ def _printed(driver: Driver) -> list[str]:
     ]
 
 
+#: CPython calls a function with more positional arguments than this through ``*args``
+#: (CALL_FUNCTION_EX), which numba cannot inline
+_MOST_INLINED_ARGUMENTS = 30
+
+
+def _vector_decorator(match: re.Match) -> str:
+    """``@_njit(**_INLINE)`` on a vector copy that calls no other copy, numba-inlined so that
+    the block loops vectorise; the others get ``@_njit(**_JIT)`` (LLVM may still inline them):
+    numba inlines before it optimises, so inlining a chain of calls (Zerlaut's transfer
+    functions call four others, at tens of sites) multiplies the code it compiles (80 s for
+    one block driver instead of 6 s), as does a function of more than
+    :data:`_MOST_INLINED_ARGUMENTS` arguments, which CPython calls through ``*args``."""
+    arguments = [a for a in match["args"].split(",") if a.strip()]
+    leaf = "_vec_" not in match["body"]
+    jit = "_INLINE" if leaf and len(arguments) <= _MOST_INLINED_ARGUMENTS else "_JIT"
+    return f"@_njit(**{jit})\n{match['head']}"
+
+
 def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
     """The full generated numba module for ``kernel``: the kernel functions and the drivers
     (``integrate_stats`` keeping the running ``statistics``, a subset of :data:`STATISTICS`).
@@ -90,8 +108,9 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
     jitted = r"@_njit(**_JIT)\ndef "
     body = re.sub(r"^def ", jitted, kernel_source(kernel), flags=re.MULTILINE)
     vector = re.sub(
-        r"^def ", r"@_njit(**_INLINE)\ndef ", vector_functions(kernel), flags=re.MULTILINE
-    )
+        r"^(?P<head>def \w+\((?P<args>[^)]*)\):)(?P<body>(?:\n(?!def ).*)*)",
+        lambda m: _vector_decorator(m) + m["body"], vector_functions(kernel), flags=re.MULTILINE,
+    )  # fmt: skip
     drivers = ("integrate_network",) if network else DRIVERS[:3]
     printed = [line for name in drivers for line in _printed(driver(kernel, name, statistics))]
     return "\n".join([*header, body, vector, *printed]).rstrip() + "\n"

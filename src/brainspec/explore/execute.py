@@ -20,8 +20,9 @@ Two kinds of failure are kept apart, both listed in the result's ``failures`` as
 
 A :class:`~brainspec.SpecError` (a mistake in the specification, the same for every chunk)
 stops the sweep instead. Results never depend on the chunk size, the worker or the thread
-count: each member draws its noise from its own stream (seeded by the experiment's seed and the
-member's index), and ``backend="auto"`` is resolved once for the whole sweep.
+count: every member draws the noise of the single run with the sweep's seed (common random
+numbers, ``Exploration.noise="common"``) or its own stream seeded by the seed and the member's
+index (``"independent"``), and ``backend="auto"`` is resolved once for the whole sweep.
 
 Examples
 --------
@@ -66,7 +67,9 @@ TASK_RETRIES = 1
 
 @dataclass
 class ChunkResult:
-    """What one chunk of members ``start:stop`` produced: kept data ``(members, ...)`` and
+    """What one chunk of members ``start:stop`` produced: kept data ``(members, ...)``, the
+    experiment's observations of its members (``name -> DataArray`` with a last ``batch`` dim;
+    ``observation_failures``: ``name -> reason`` for those that could not be computed) and
     failures; ``lost`` says why a chunk has no numbers at all (``None`` when it ran).
 
     Examples
@@ -81,6 +84,8 @@ class ChunkResult:
     data: np.ndarray
     failures: list[dict] = field(default_factory=list)
     lost: str | None = None
+    observations: dict = field(default_factory=dict)
+    observation_failures: dict = field(default_factory=dict)
 
 
 def _lost(start: int, stop: int, shape: tuple, why: str, stored: bool) -> ChunkResult:
@@ -96,11 +101,12 @@ def _lost(start: int, stop: int, shape: tuple, why: str, stored: bool) -> ChunkR
 
 
 def _exploration(experiment, name: str):
+    """Exploration ``name`` with its ``keep`` resolved (see ``Exploration.resolved``)."""
     if name not in experiment.explorations:
         names = list(experiment.explorations)
         raise SpecError(f"no exploration named '{name}'{did_you_mean(name, names)}")
     experiment.complete()
-    return experiment.explorations[name]
+    return experiment.explorations[name].resolved(observed=bool(experiment.observations))
 
 
 def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) -> ChunkResult:
@@ -130,21 +136,60 @@ def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) 
     steps = members.step_sizes(everyone)
     if steps is None:
         return _run_batch(experiment, exploration, members, everyone, backend, seed)
-    data, failures = None, []
+    data, failures, observed = None, [], []
+    finest = min(members.step_sizes(np.arange(members.size)))
     for dt in dict.fromkeys(steps.tolist()):
         index = everyone[steps == dt]
         same = experiment.model_copy(deep=True)
         same.integration.step_size = dt
-        part = _run_batch(same, exploration, members, index, backend, seed)
+        substeps = _noise_substeps(dt, finest) if exploration.noise == "common" else 1
+        part = _run_batch(same, exploration, members, index, backend, seed, substeps)
         if data is None:
             data = np.empty((stop - start, *part.data.shape[1:]))
         data[index - start] = part.data
         failures += part.failures
+        observed.append((index, part))
     failures.sort(key=lambda f: f["member"])
-    return ChunkResult(start, stop, data, failures)
+    observations, reasons = _merged_observations(observed)
+    return ChunkResult(start, stop, data, failures, None, observations, reasons)
 
 
-def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkResult:
+def _merged_observations(parts: list[tuple[np.ndarray, ChunkResult]]):
+    """The observations of a chunk's parts (its members at each step size: ``(member
+    indices, result)``), in member order."""
+    import xarray as xr
+
+    reasons = {k: v for _, part in parts for k, v in part.observation_failures.items()}
+    names = [n for n in parts[0][1].observations if n not in reasons] if parts else []
+    order = np.argsort(np.concatenate([index for index, _ in parts]))
+    merged = {}
+    for name in names:
+        try:
+            joined = xr.concat([p.observations[name] for _, p in parts], dim="batch")
+        except ValueError as err:
+            reasons[name] = f"observation '{name}': members with other step sizes differ ({err})"
+            continue
+        merged[name] = joined.isel(batch=order)
+    return merged, reasons
+
+
+def _noise_substeps(dt: float, finest: float) -> int:
+    """How many steps of the finest step ``dt`` holds: a common Brownian path is drawn on the
+    finest grid, so every swept step must be a whole multiple of it."""
+    k = round(dt / finest)
+    if k < 1 or abs(k * finest - dt) > 1e-9 * dt:
+        raise SpecError(
+            f"with common noise, step size {dt:g} must be a whole multiple of the smallest "
+            f"swept step size {finest:g} (members share one Brownian path drawn on it)",
+            hint="sweep step sizes that are multiples of the smallest, or set "
+            "Exploration(noise='independent')",
+        )
+    return k
+
+
+def _run_batch(
+    experiment, exploration, members, index, backend, seed, noise_substeps: int = 1
+) -> ChunkResult:
     """The members at ``index`` (ascending), all with the experiment's step, as one batch."""
     from brainspec.backends.registry import get_backend
     from brainspec.engine.run import plan_of
@@ -156,9 +201,19 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
         batch=len(index),
     )
     plan.member_seeds = np.asarray(index)
+    plan.common_noise = exploration.noise == "common"
+    plan.noise_substeps = noise_substeps
     if plan.sigma is not None:
         plan.seed = seed
-    plan.sink = sink = ChunkSink(exploration, plan)
+    stream = None
+    if experiment.observations:
+        from brainspec.observe.stream import ObservationStream
+
+        stream = ObservationStream(
+            experiment, plan.dt, plan.batch_shape[0], plan.kernel.program.states,
+            transient_steps=plan.n_transient, keep_batch=True,
+        )  # fmt: skip
+    plan.sink = sink = ChunkSink(exploration, plan, stream)
     solver_failures: dict[int, str] = {}
     integ = experiment.integration
     adaptive = integ.method.lower() if integ.is_adaptive else None
@@ -183,12 +238,25 @@ def _run_batch(experiment, exploration, members, index, backend, seed) -> ChunkR
         for member, (row, state, node) in sink.first_bad.items()
     }
     reasons |= solver_failures  # an adaptive solver's own words, where it gave up
+    observations = stream.finish() if stream is not None else {}
     for member in reasons:
         kept[member] = np.nan
+        for array in observations.values():
+            array[{"batch": member}] = np.nan
     failures = [
         {"member": int(index[m]), "reason": reasons[m], "lost": False} for m in sorted(reasons)
     ]
-    return ChunkResult(int(index[0]), int(index[-1]) + 1, kept, failures)
+    lost_observations = dict(stream.failures) if stream is not None else {}
+    for name, array in observations.items():  # NaN where the member's own trace was finite
+        finite = np.isfinite(array.values).reshape(-1, array.sizes["batch"]).all(axis=0)
+        odd = [int(index[m]) for m in np.flatnonzero(~finite) if m not in reasons]
+        if odd:
+            lost_observations[name] = (
+                f"observation '{name}' is not finite for members {odd}, whose states are "
+                "(a BOLD drive too negative or too large?)"
+            )
+    return ChunkResult(int(index[0]), int(index[-1]) + 1, kept, failures, None, observations,
+                       lost_observations)  # fmt: skip
 
 
 def _run_chunk_task(experiment_yaml: str, name: str, start: int, stop: int, backend: str, seed):
@@ -203,8 +271,8 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
     """Members per chunk: as many as fit ``memory_budget`` bytes (and never more than the
     memory budget of :mod:`brainspec.budget`) of what a member holds while its chunk runs: its
     kept rows (a few running statistics for reductions), its whole trace where that is held
-    (``dominant_frequency``, adaptive solvers) and, in a network with delays, its delay history
-    and delays."""
+    (``dominant_frequency``, adaptive solvers, raw observations) and, in a network with delays,
+    its delay history and delays."""
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
@@ -218,8 +286,9 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
     dt = min(min(v) for v in swept) if swept else integ.step_size  # the most rows
     steps = max(1, round(integ.duration / dt))
     whole = integ.is_adaptive or "dominant_frequency" in exploration.reductions
+    whole = whole or any(_holds_rows(o.kind) for o in experiment.observations.values())
     rows = steps if whole else 0
-    if exploration.reductions:
+    if not exploration.keeps_trace:
         rows += len(exploration.reductions) + 8  # running statistics
     else:
         rows += -(-steps // exploration.subsample)
@@ -233,6 +302,15 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
             n_history = max(len(lower_coupling(experiment).history_states), 1)
             numbers += history_numbers(lengths, speed, dt, n_history, n_nodes)[1]
     return int(max(1, min(memory_budget, memory_limit()) // (numbers * 8)))
+
+
+def _holds_rows(kind: str) -> bool:
+    """Whether an observation of ``kind`` holds every row of its members: a raw one, or one
+    of a kind without a stream (computed on the whole trace)."""
+    from brainspec.observe.kinds import kind_of
+
+    found = kind_of(kind)
+    return kind == "raw" or not (found.derived or hasattr(found, "stream"))
 
 
 def _progress(total: int, enabled: bool | None, name: str):
@@ -254,13 +332,25 @@ def run_exploration(
     store=None,
     progress: bool | None = None,
     memory_budget: int = DEFAULT_MEMORY_BUDGET,
+    seed: int | None = None,
 ):
-    """Run exploration ``name`` of ``experiment``; returns an ExplorationResult."""
+    """Run exploration ``name`` of ``experiment``; returns an ExplorationResult.
+
+    ``seed`` is the noise seed when the experiment sets none (the seed its single run drew,
+    so that common noise is that run's noise); without either a seed is drawn.
+    """
     from brainspec.engine.run import noise_seed, plan_of
     from brainspec.explore.store import ChunkStore
     from brainspec.results import ExplorationResult
 
     exploration = _exploration(experiment, name)
+    if store is not None and experiment.observations:
+        raise SpecError(
+            f"exploration '{name}': a store keeps the members' kept data, not yet their "
+            "observations",
+            hint="run without store= (observations per member are small), or move the "
+            "observations out of the experiment and keep reductions in the store",
+        )
     members = members_of(experiment, exploration)
     plan = plan_of(experiment, batch=1)
     shape = kept_shape(exploration, plan)
@@ -270,11 +360,15 @@ def run_exploration(
     backend = _one_backend(experiment, plan, members.size, backend)
     sink = ChunkStore.open(store, experiment, name, members.size, size, shape) if store else None
     with sink if sink is not None else contextlib.nullcontext():
+        if experiment.integration.noise is None:
+            seed = None
+        elif experiment.integration.noise.seed is not None or seed is None:
+            seed = noise_seed(experiment)
         if sink is None:
-            seed, pending = noise_seed(experiment), np.arange(members.size)
+            pending = np.arange(members.size)
         else:
             if sink.seed is None:
-                sink.seed = noise_seed(experiment)
+                sink.seed = seed
             seed, pending = sink.seed, sink.pending()
         chunks = _chunks(pending, size)
         log.info("exploration %s: %d of %d members to run, in %d chunks of up to %d",
@@ -286,6 +380,7 @@ def run_exploration(
         if bar is not None:
             bar.close()
         data, failures = _gather(kept, sink, shape)
+        observations, observation_failures = _gathered_observations(kept)
     lost = sum(bool(f["lost"]) for f in failures)
     log.info("exploration %s: %d members, %d failed, %d lost",
              name, members.size, len(failures) - lost, lost)  # fmt: skip
@@ -293,7 +388,11 @@ def run_exploration(
         again = "run again with the same store" if sink else "run again (with a store"
         log.warning("exploration %s: %d members were lost (see the failures); %s%s", name,
                     lost, again, " to compute only them" if sink else ", to rerun only them)")  # fmt: skip
-    return ExplorationResult.assemble(experiment, exploration, members, data, failures, plan)
+    result = ExplorationResult.assemble(
+        experiment, exploration, members, data, failures, plan, seed=seed
+    )
+    result.add_observations(members, observations, observation_failures)
+    return result
 
 
 def _one_backend(experiment, plan, n_members: int, backend: str) -> str:
@@ -371,6 +470,36 @@ def _gather(kept: list[ChunkResult], sink, shape) -> tuple[np.ndarray, list[dict
         if m not in known
     ]
     return data, sorted(failures, key=lambda f: f["member"])
+
+
+def _gathered_observations(kept: list[ChunkResult]) -> tuple[dict, dict]:
+    """Every member's observations (``name -> DataArray``, members on the last ``batch``
+    dim) and ``name -> reason`` for those that failed, from the chunks in member order: a
+    chunk that was lost, or where an observation failed, gives its members NaN."""
+    import xarray as xr
+
+    chunks = sorted(kept, key=lambda r: r.start)
+    names = list(
+        dict.fromkeys(n for r in chunks for n in [*r.observations, *r.observation_failures])
+    )
+    arrays, reasons = {}, {}
+    for name in names:
+        template = next((r.observations[name] for r in chunks if name in r.observations), None)
+        why = [f"members {r.start}:{r.stop}: {r.observation_failures[name]}"
+               for r in chunks if name in r.observation_failures]  # fmt: skip
+        if why:
+            reasons[name] = "; ".join(why)
+        if template is None:
+            continue
+        parts = []
+        for r in chunks:
+            part = r.observations.get(name)
+            if part is None:
+                gap = template.isel(batch=[0] * (r.stop - r.start))
+                part = xr.full_like(gap, np.nan)
+            parts.append(part)
+        arrays[name] = xr.concat(parts, dim="batch") if len(parts) > 1 else parts[0]
+    return arrays, reasons
 
 
 def _run_on_cluster(client, experiment, name, todo, backend, seed, finished, shape, sink) -> None:

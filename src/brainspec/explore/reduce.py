@@ -11,7 +11,7 @@ Examples
 >>> from types import SimpleNamespace
 >>> t = np.arange(1, 1001) * 1.0  # ms
 >>> trace = np.sin(2 * np.pi * 0.01 * t)[:, None, None, None]  # 10 Hz
->>> e = SimpleNamespace(reductions=["dominant_frequency", "ptp"], subsample=1)
+>>> e = SimpleNamespace(reductions=["dominant_frequency", "ptp"], subsample=1, keeps_trace=False)
 >>> plan = SimpleNamespace(dt=1.0, time_scale="ms", trace_shape=lambda: trace.shape)
 >>> sink = ChunkSink(e, plan)
 >>> sink(0, trace[:400]); sink(400, trace[400:])
@@ -59,8 +59,10 @@ class ChunkSink:
 
     It keeps every ``subsample``-th row (traces), or running statistics (final, mean, std,
     min, max, ptp; Chan's pairwise update for mean and variance), so a run of many members
-    holds one time chunk in memory; only ``dominant_frequency`` needs the whole trace. It also
-    notes, per member, where a state first became non-finite.
+    holds one time chunk in memory; only ``dominant_frequency`` needs the whole trace. It hands
+    every chunk to ``observations`` (an :class:`~brainspec.observe.stream.ObservationStream`)
+    when the experiment observes something, and notes, per member, where a state first became
+    non-finite.
     """
 
     @property
@@ -73,17 +75,18 @@ class ChunkSink:
 
     @property
     def streams_statistics_only(self) -> bool:
-        """True when only running statistics are needed (no trace kept)."""
-        return bool(self.reductions) and self.trace is None
+        """True when only running statistics are needed (no trace kept, nothing observed)."""
+        return bool(self.reductions) and self.trace is None and self.observations is None
 
-    def __init__(self, exploration, plan):
+    def __init__(self, exploration, plan, observations=None):
         rows, n_states, n_nodes, members = plan.trace_shape()
         self.reductions = list(exploration.reductions)
         self.subsample = exploration.subsample
         self.plan = plan
         tail = (n_states, n_nodes, members)
         self.trace = None
-        if not self.reductions:
+        self.keeps_trace = exploration.keeps_trace
+        if self.keeps_trace:
             shape = (len(range(self.subsample - 1, rows, self.subsample)), *tail)
             self._check(shape, 8, "the traces a chunk keeps", f"{KEEP_FIX}, a smaller chunk_size")
             self.trace = np.empty(shape)
@@ -101,6 +104,7 @@ class ChunkSink:
         self.low, self.high = np.full(tail, np.inf), np.full(tail, -np.inf)
         self.final = np.full(tail, np.nan)
         self.first_bad: dict[int, tuple[int, int, int]] = {}
+        self.observations = observations
 
     @staticmethod
     def _check(shape, per_number: int, what: str, fix: str) -> None:
@@ -112,7 +116,9 @@ class ChunkSink:
 
     def __call__(self, first: int, rows: np.ndarray) -> None:
         self._check_finite(first, rows)
-        if not self.reductions:
+        if self.observations is not None:
+            self.observations(first, rows)
+        if self.keeps_trace:
             index = np.arange(first, first + len(rows))
             take = (index % self.subsample) == self.subsample - 1
             self.trace[index[take] // self.subsample] = rows[take]
@@ -167,7 +173,7 @@ class ChunkSink:
 
     def kept(self) -> np.ndarray:
         """Kept data, members first: ``(members, rows | reductions, states, nodes)``."""
-        if not self.reductions:
+        if self.keeps_trace:
             return np.moveaxis(self.trace, 3, 0).copy()
         with np.errstate(all="ignore"):
             values = {
@@ -182,13 +188,15 @@ class ChunkSink:
                 values["dominant_frequency"] = dominant_frequency(
                     self.trace, self.plan.dt, self.plan.time_scale
                 )
+        if not self.reductions:  # keep=[]: the observations only
+            return np.empty((self.final.shape[-1], 0, *self.final.shape[:-1]))
         return np.moveaxis(np.stack([values[r] for r in self.reductions]), 3, 0)
 
 
 def kept_shape(exploration, plan) -> tuple[int, ...]:
     """The shape of one member's kept data."""
     n_states, n_nodes = plan.x0.shape[0], plan.x0.shape[1]
-    if exploration.reductions:
+    if not exploration.keeps_trace:
         return (len(exploration.reductions), n_states, n_nodes)
     rows = len(range(exploration.subsample - 1, plan.n_records, exploration.subsample))
     return (rows, n_states, n_nodes)
@@ -221,14 +229,14 @@ def check_kept(exploration, shape: tuple[int, ...], n_members: int, copies: int 
     >>> del os.environ["BRAINSPEC_MEMORY_LIMIT"]
     """
     inner, n_states, n_nodes = shape
-    noun = "reduction" if exploration.reductions else "row"
+    noun = "row" if exploration.keeps_trace else "reduction"
     copies += n_nodes == 1
     nbytes = array_bytes((n_members, inner, n_states, n_nodes), 8 * copies)
     sizes = dimensions(
         (n_members, "member"), (inner, noun), (n_states, "state variable"), (n_nodes, "node")
     )
-    what = "reductions" if exploration.reductions else "traces"
-    fix = "fewer members" if exploration.reductions else KEEP_FIX
+    what = "traces" if exploration.keeps_trace else "reductions"
+    fix = KEEP_FIX if exploration.keeps_trace else "fewer members"
     check_memory(
         nbytes,
         f"the {what} exploration '{exploration.name}' keeps ({sizes}, gathered from its chunks)",

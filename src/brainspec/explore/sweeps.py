@@ -152,7 +152,7 @@ def members_of(experiment, exploration) -> Members:
                 hint="an axis sweeps the initial value of one of: " + ", ".join(states),
             )
         if axis.integration is not None:
-            if not exploration.reductions:
+            if exploration.keeps_trace:
                 raise SpecError(
                     f"exploration '{exploration.name}': sweeping the integration step gives "
                     "members different time grids",

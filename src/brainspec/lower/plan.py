@@ -95,6 +95,8 @@ class RunPlan:
     sigma: np.ndarray | None = None
     seed: int | None = None
     member_seeds: np.ndarray | None = None
+    common_noise: bool = False
+    noise_substeps: int = 1
     time_scale: str = "ms"
     network: NetworkArrays | None = None
     progress: Any = None
@@ -117,12 +119,17 @@ class RunPlan:
     def rng(self) -> np.random.Generator | MemberStreams:
         """A fresh generator for this plan's noise (always the same stream for a seed).
 
-        With ``member_seeds`` (explorations), each batch member has its own stream seeded by
-        ``(seed, member index)``, so a member's noise does not depend on how members are chunked.
+        With ``member_seeds`` (explorations) the batch members draw through
+        :class:`MemberStreams`: with ``common_noise`` every member the draws of a single run
+        with ``seed`` (summed over ``noise_substeps`` steps of a finer grid), otherwise each
+        its own stream seeded by ``(seed, member index)``; either way a member's noise does not
+        depend on how members are chunked.
         """
         if self.member_seeds is None:
             return np.random.default_rng(self.seed)
-        return MemberStreams(self.seed, self.member_seeds)
+        return MemberStreams(
+            self.seed, self.member_seeds, common=self.common_noise, substeps=self.noise_substeps
+        )
 
     def trace_shape(self) -> tuple[int, ...]:
         """``(n_records, n_states, n_nodes, n_batch)``."""
@@ -139,7 +146,13 @@ class RunPlan:
 
 
 class MemberStreams:
-    """One generator per batch member; ``standard_normal`` fills the last axis member by member.
+    """The normal draws of a batch of members; ``standard_normal`` fills the last axis.
+
+    Independent (the default): one generator per member, seeded by ``(seed, member)``.
+    ``common``: every member gets the draws of one generator seeded by ``seed``, the stream a
+    single run with that seed draws (common random numbers); with ``substeps`` k, each step's
+    draw is the normalised sum of k draws of a grid k times finer, so that members whose step is
+    k times the finest step follow the same Brownian path as those at the finest step.
 
     Examples
     --------
@@ -147,16 +160,31 @@ class MemberStreams:
     >>> b = MemberStreams(3, [1]).standard_normal((2, 1))
     >>> bool((a[:, 1] == b[:, 0]).all())
     True
+    >>> c = MemberStreams(3, [0, 1], common=True).standard_normal((2, 2))
+    >>> bool((c[:, 0] == c[:, 1]).all() and (c[:, 0] == np.random.default_rng(3)
+    ...      .standard_normal(2)).all())
+    True
     """
 
-    def __init__(self, seed: int | None, members):
-        self.generators = [np.random.default_rng([int(seed or 0), int(m)]) for m in members]
+    def __init__(self, seed: int | None, members, *, common: bool = False, substeps: int = 1):
+        self.common = common
+        self.substeps = int(substeps)
+        if common:
+            self.generators = [np.random.default_rng(seed)]
+        else:
+            self.generators = [np.random.default_rng([int(seed or 0), int(m)]) for m in members]
 
     def standard_normal(self, shape: tuple[int, ...]) -> np.ndarray:
         """Normal draws of ``shape``; the last axis is the batch member."""
         out = np.empty(shape)
-        for b, gen in enumerate(self.generators):
-            out[..., b] = gen.standard_normal(shape[:-1])
+        if not self.common:
+            for b, gen in enumerate(self.generators):
+                out[..., b] = gen.standard_normal(shape[:-1])
+            return out
+        k = self.substeps
+        draws = self.generators[0].standard_normal((shape[0], k, *shape[1:-1]))
+        shared = draws[:, 0] if k == 1 else draws.sum(axis=1) / np.sqrt(k)
+        out[...] = shared[..., None]
         return out
 
 

@@ -26,15 +26,15 @@ def _build():
         register_jitable(function)
 
     @numba.njit(error_model="numpy")
-    def kernel(z, h, take, n_rows, p):  # pragma: no cover - compiled
+    def kernel(z, h, take, n_rows, p, state, z_prev):  # pragma: no cover - compiled
         members, n = z.shape
         out = np.empty((members, n_rows))
         for m in range(members):
             inv_ts, inv_tf, inv_to = 1.0 / p[0, m], 1.0 / p[1, m], 1.0 / p[2, m]
             inv_a, inv_e0, log_e = 1.0 / p[3, m], 1.0 / p[4, m], np.log(1.0 - p[4, m])
             v0, k1, k2, k3 = p[5, m], p[6, m], p[7, m], p[8, m]
-            s, f, v, q = 0.0, 1.0, 1.0, 1.0
-            zp = z[m, 0]
+            s, f, v, q = state[0, m], state[1, m], state[2, m], state[3, m]
+            zp = z_prev[m]
             slot = 0
             for i in range(n):
                 zn = z[m, i]
@@ -44,16 +44,21 @@ def _build():
                     out[m, slot] = signal(v, q, v0, k1, k2, k3)
                     slot += 1
                 zp = zn
+            state[0, m], state[1, m], state[2, m], state[3, m] = s, f, v, q
+            z_prev[m] = zp
         return out
 
     return kernel
 
 
-def integrate(z: np.ndarray, h: float, take: np.ndarray, params: dict, shape) -> np.ndarray:
-    """BOLD rows ``(n_rows, *shape)`` for ``z`` ``(n, *shape)`` (``h`` in seconds)."""
+def integrate(z, h: float, take, params: dict, state: np.ndarray, z_prev: np.ndarray):
+    """BOLD rows ``(n_rows, *shape)`` for ``z`` ``(n, *shape)`` (``h`` in seconds), starting
+    from ``state`` ``(4, *shape)`` (s, f, v, q) and the previous drive ``z_prev``, both updated
+    in place."""
     global _KERNEL
     if _KERNEL is None:
         _KERNEL = _build()
+    shape = state.shape[1:]
     members = int(np.prod(shape, dtype=np.int64)) if shape else 1
     zz = np.broadcast_to(z, (z.shape[0], *shape)).reshape(z.shape[0], -1)
     zz = np.ascontiguousarray(zz.T)  # (member, time): each region's series is contiguous
@@ -61,5 +66,8 @@ def integrate(z: np.ndarray, h: float, take: np.ndarray, params: dict, shape) ->
     p = np.empty((len(names), members))
     for row, name in enumerate(names):
         p[row] = np.broadcast_to(params[name], shape).reshape(-1)
-    out = _KERNEL(zz, float(h), np.ascontiguousarray(take), int(take.sum()), p)
+    flat_state = state.reshape(4, members)  # views: the kernel updates them in place
+    flat_prev = z_prev.reshape(members)
+    out = _KERNEL(zz, float(h), np.ascontiguousarray(take), int(take.sum()), p, flat_state,
+                  flat_prev)  # fmt: skip
     return np.ascontiguousarray(out.T).reshape(-1, *shape)

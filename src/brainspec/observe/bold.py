@@ -59,6 +59,7 @@ from brainspec.observe.monitors import period_steps
 __all__ = [
     "DEFAULTS",
     "FIELD_STRENGTHS",
+    "Hemodynamics",
     "balloon_parameters",
     "bold_equation",
     "bold_signal",
@@ -300,53 +301,101 @@ def bold_signal(
     z = np.asarray(z, dtype=float)
     if z.ndim == 0:
         raise SpecError("bold_signal needs a time series (time first)")
-    n = z.shape[0]
     if times is None:
-        times = (np.arange(n) + 1) * dt_ms
-    times = np.asarray(times, dtype=float)
-    if times.shape != (n,):
-        raise SpecError(f"the neural signal has {n} rows but {times.size} times")
-    m = period_steps(period_ms, dt_ms, "BOLD period (TR)")
-    steps = np.rint(times / dt_ms).astype(np.int64)
-    rows = np.flatnonzero(steps % m == 0)
-    p = balloon_parameters(**params)
-    h = dt_ms * 1e-3
-    shape = np.broadcast_shapes(z.shape[1:], *(np.shape(p[k]) for k in DEFAULTS))
-    take = np.zeros(n, dtype=bool)
-    take[rows] = True
-    if backend not in ("auto", "numpy", "numba"):
-        raise SpecError(f"unknown BOLD backend '{backend}'", hint="use auto, numpy or numba")
-    if backend == "auto":
-        size = n * int(np.prod(shape, dtype=np.int64))
-        backend = "numba" if size > 10**6 and _numba_installed() else "numpy"
-    if backend == "numba":
-        from brainspec.observe import _bold_numba
+        times = (np.arange(z.shape[0]) + 1) * dt_ms
+    return Hemodynamics(dt_ms, period_ms, backend=backend, **params).feed(z, times)
 
+
+class Hemodynamics:
+    """The hemodynamic state of every region, advanced by :meth:`feed` one piece of the neural
+    drive after the other (what a streamed observation does); :func:`bold_signal` is one feed.
+
+    The state starts at rest at the first feed; each later feed continues where the last one
+    stopped (its first step takes the drive at the previous piece's last row), so pieces give
+    the numbers of the whole series at once. Hemodynamics that leave their domain raise a
+    :class:`~brainspec.SimulationError`, or with ``diverged="nan"`` (regions that are members
+    of a sweep) give NaN for those regions only.
+
+    Examples
+    --------
+    >>> z = np.full((1200, 2), 0.1)
+    >>> whole = bold_signal(z, dt_ms=50.0, period_ms=1000.0)[1]
+    >>> blood = Hemodynamics(50.0, 1000.0)
+    >>> times = np.arange(1, 1201) * 50.0
+    >>> parts = [blood.feed(z[a:b], times[a:b])[1] for a, b in ((0, 500), (500, 1200))]
+    >>> bool(np.array_equal(np.concatenate(parts), whole))
+    True
+    """
+
+    def __init__(
+        self, dt_ms: float, period_ms: float, *, backend: str = "auto", diverged="raise", **params
+    ):
+        if backend not in ("auto", "numpy", "numba"):
+            raise SpecError(f"unknown BOLD backend '{backend}'", hint="use auto, numpy or numba")
+        self.raises = diverged == "raise"
+        self.dt_ms = dt_ms
+        self.m = period_steps(period_ms, dt_ms, "BOLD period (TR)")
+        self.p = balloon_parameters(**params)
+        self.backend = backend
+        self.state: np.ndarray | None = None  # (s, f, v, q) stacked: (4, *shape)
+        self.z_prev: np.ndarray | None = None
+
+    def feed(self, z: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The BOLD samples (times in ms, values) that fall in this piece ``z`` ``(time, ...)``
+        with the time of each row ``times`` (ms)."""
+        z = np.asarray(z, dtype=float)
+        n = z.shape[0]
+        times = np.asarray(times, dtype=float)
+        if times.shape != (n,):
+            raise SpecError(f"the neural signal has {n} rows but {times.size} times")
+        p = self.p
+        steps = np.rint(times / self.dt_ms).astype(np.int64)
+        take = steps % self.m == 0
+        rows = np.flatnonzero(take)
+        if self.state is None:
+            shape = np.broadcast_shapes(z.shape[1:], *(np.shape(p[k]) for k in DEFAULTS))
+            self.state = np.ones((4, *shape))
+            self.state[0] = 0.0
+            self.z_prev = np.broadcast_to(z[0], shape).copy() if n else np.zeros(shape)
+            if self.backend == "auto":
+                size = n * int(np.prod(shape, dtype=np.int64))
+                self.backend = "numba" if size > 10**6 and _numba_installed() else "numpy"
+        if not n:
+            return times[rows], np.empty((0, *self.state.shape[1:]))
+        h = self.dt_ms * 1e-3
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            out = _bold_numba.integrate(z, h, take, p, shape)
-        if not np.isfinite(out).all():
+            if self.backend == "numba":
+                from brainspec.observe import _bold_numba
+
+                out = _bold_numba.integrate(z, h, take, p, self.state, self.z_prev)
+            else:
+                out = self._numpy(z, h, take, rows.size, times)
+        if self.raises and not np.isfinite(out).all():
             bad = np.flatnonzero(~np.isfinite(out.reshape(out.shape[0], -1)).all(axis=1))[0]
             _diverged(times[rows][bad])
+        if self.raises and not np.isfinite(self.state[1:3]).all():
+            _diverged(times[-1])
         return times[rows], out
-    s = np.zeros(shape)
-    f, v, q = np.ones(shape), np.ones(shape), np.ones(shape)
-    out = np.empty((rows.size, *shape))
-    slot = 0
-    z_prev = z[0]
-    c = step_constants(p)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        for i in range(n):
+
+    def _numpy(self, z, h, take, n_rows, times) -> np.ndarray:
+        """The reference loop, vectorised over the regions."""
+        s, f, v, q = self.state
+        out = np.empty((n_rows, *self.state.shape[1:]))
+        slot = 0
+        z_prev = self.z_prev
+        c = step_constants(self.p)
+        for i in range(z.shape[0]):
             z_now = z[i]
             s, f, v, q = heun_step(s, f, v, q, z_prev, z_now, h, *c)
             if take[i]:
-                out[slot] = bold_equation(v, q, p)
-                if not np.isfinite(out[slot]).all():
+                out[slot] = bold_equation(v, q, self.p)
+                if self.raises and not np.isfinite(out[slot]).all():
                     _diverged(times[i])
                 slot += 1
             z_prev = z_now
-    if not (np.isfinite(f).all() and np.isfinite(v).all()):
-        _diverged(times[-1])
-    return times[rows], out
+        self.state = np.stack(np.broadcast_arrays(s, f, v, q))
+        self.z_prev = np.broadcast_to(z_prev, self.state.shape[1:]).copy()
+        return out
 
 
 def _numba_installed() -> bool:

@@ -2,9 +2,11 @@
 
 :meth:`ObservationContext.of` checks an engine trace ``(n_records, n_states, n_nodes[,
 n_batch])`` against the experiment and gathers the state names, the variables of interest, the
-node labels and the time scale; :meth:`~ObservationContext.pick` selects variables (a variable
-of a model with modes stands for all its modes) and :meth:`~ObservationContext.label` wraps
-values as a :class:`xarray.DataArray` with the time and node coordinates.
+node labels and the time scale (:meth:`~ObservationContext.of_run` the same without a trace, for
+a run observed piece by piece, and :meth:`~ObservationContext.with_rows` one piece);
+:meth:`~ObservationContext.pick` selects variables (a variable of a model with modes stands
+for all its modes) and :meth:`~ObservationContext.label` wraps values as a
+:class:`xarray.DataArray` with the time and node coordinates.
 
 Examples
 --------
@@ -18,6 +20,7 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -45,6 +48,7 @@ class ObservationContext:
     labels: list
     scale: str
     dynamics: Any = None
+    keep_batch: bool = False
 
     @classmethod
     def of(cls, experiment, trace, times, dt: float, states=None) -> ObservationContext:
@@ -56,30 +60,45 @@ class ObservationContext:
             raise SpecError(
                 f"observe needs a (time, state, node[, batch]) trace, not {trace.shape}"
             )
+        context = cls.of_run(experiment, dt, states, trace.shape[2])
+        if trace.shape[1] != len(context.states):
+            raise SpecError(
+                f"the trace has {trace.shape[1]} states but the model has {len(context.states)}"
+            )
+        return context.with_rows(trace, times)
+
+    @classmethod
+    def of_run(
+        cls, experiment, dt: float, states=None, n_nodes: int = 1, *, keep_batch: bool = False
+    ) -> ObservationContext:
+        """The context of a run of ``experiment`` on ``n_nodes`` nodes, without rows yet;
+        ``keep_batch`` keeps a ``batch`` dim of one member (an exploration's chunk)."""
         if states is None:
             from brainspec.lower.program import program_of
 
             states = program_of(experiment).states
         states = list(states)
-        if trace.shape[1] != len(states):
-            raise SpecError(
-                f"the trace has {trace.shape[1]} states but the model has {len(states)}"
-            )
         d = experiment.dynamics
         sv = d.state_variables
         base = {s: element(s)[0] for s in states}  # a model with modes: xi[0] -> xi
         interest = [s for s in states if base[s] in sv and sv[base[s]].variable_of_interest]
         labels = list(experiment.network.labels)
-        if len(labels) != trace.shape[2]:
-            labels = [str(i) for i in range(trace.shape[2])]
+        if len(labels) != n_nodes:
+            labels = [str(i) for i in range(n_nodes)]
         scale = experiment.integration.time_scale
         if scale not in TIME_IN_SECONDS:
             raise SpecError(f"observations need time_scale 'ms' or 's', not '{scale}'")
-        times = np.asarray(times, dtype=float)
-        return cls(trace, times, dt, states, interest or states, labels, scale, d)
+        empty = np.empty((0, len(states), n_nodes, 1))
+        return cls(empty, np.empty(0), dt, states, interest or states, labels, scale, d,
+                   keep_batch)  # fmt: skip
 
-    def pick(self, name: str, variables) -> tuple[list[str], np.ndarray]:
-        """The state names and ``(time, variable, node, batch)`` values of ``variables``."""
+    def with_rows(self, trace, times) -> ObservationContext:
+        """This context for ``trace`` ``(time, state, node, batch)`` at ``times``."""
+        times = np.asarray(times, dtype=float)
+        return dataclasses.replace(self, trace=trace, times=times)
+
+    def indices(self, name: str, variables) -> tuple[list[str], list[int]]:
+        """The state names ``variables`` stand for and their rows in the trace."""
         expanded = []
         for var in variables:  # a state of a model with modes: all its modes (xi[0], xi[1] ...)
             modes = [s for s in self.states if element(s)[0] == var and s != var]
@@ -93,11 +112,17 @@ class ObservationContext:
                     hint=f"the state variables are {', '.join(self.states)}",
                 )
             index.append(self.states.index(var))
+        return expanded, index
+
+    def pick(self, name: str, variables) -> tuple[list[str], np.ndarray]:
+        """The state names and ``(time, variable, node, batch)`` values of ``variables``."""
+        expanded, index = self.indices(name, variables)
         return expanded, self.trace[:, index]
 
     def label(self, name, values, dims, times, attrs) -> xr.DataArray:
-        """Wrap ``(time, [variable,] node, batch)`` values, dropping a batch of one."""
-        if values.shape[-1] == 1:
+        """Wrap ``(time, [variable,] node, batch)`` values, dropping a batch of one unless
+        ``keep_batch``."""
+        if values.shape[-1] == 1 and not self.keep_batch:
             values = values[..., 0]
         else:
             dims = [*dims, "batch"]

@@ -14,7 +14,7 @@ import numpy as np
 
 from brainspec.errors import SpecError
 
-__all__ = ["evaluate_expression"]
+__all__ = ["evaluate_expression", "expression_function"]
 
 
 def evaluate_expression(
@@ -32,6 +32,19 @@ def evaluate_expression(
     >>> evaluate_expression("y1 - 2*y2", tr, ["y1", "y2"])[:, 0].tolist()
     [-2.0, -4.0, -6.0]
     """
+    return expression_function(text, states, where=where, dynamics=dynamics)(trace)
+
+
+def expression_function(text: str, states, *, where: str = "", dynamics=None):
+    """``text`` parsed, checked and compiled once: a function of a trace ``(time, state, ...)``
+    that returns ``(time, ...)`` (see :func:`evaluate_expression`).
+
+    Examples
+    --------
+    >>> drive = expression_function("2*x", ["x"])
+    >>> drive(np.ones((2, 1, 3)))[:, 0].tolist()
+    [2.0, 2.0]
+    """
     import sympy
 
     from brainspec.backends.numpy import namespace
@@ -44,11 +57,17 @@ def evaluate_expression(
     else:
         expr = parse_expression(text, known=set(states), where=where)
     printer = KernelPrinter()
-    scope = namespace()
-    for i, name in enumerate(states):
-        scope[printer.doprint(sympy.Symbol(name))] = trace[:, i]
-    value = eval(printer.doprint(expr), scope)  # code printed from a parsed, checked expression
-    return np.broadcast_to(np.asarray(value, dtype=float), trace[:, 0].shape).copy()
+    names = [printer.doprint(sympy.Symbol(name)) for name in states]
+    code = compile(printer.doprint(expr), f"<{where or 'expression'}>", "eval")
+    base = namespace()
+
+    def evaluate(trace: np.ndarray) -> np.ndarray:
+        scope = dict(base)
+        scope.update({name: trace[:, i] for i, name in enumerate(names)})
+        value = eval(code, scope)  # code printed from a parsed, checked expression
+        return np.broadcast_to(np.asarray(value, dtype=float), trace[:, 0].shape).copy()
+
+    return evaluate
 
 
 def _mode_free(text: str, dynamics, where: str):

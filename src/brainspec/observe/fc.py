@@ -124,6 +124,13 @@ def functional_connectivity(
     if discard < 0:
         raise SpecError(f"discard must not be negative ({discard})")
     keep = times >= times[0] + discard if n_time else np.zeros(0, dtype=bool)
+    if discard and keep.sum() < 2:
+        span = f"{times[-1] - times[0]:g}" if n_time else "0"
+        raise SpecError(
+            f"functional connectivity: discarding {discard:g} leaves {int(keep.sum())} of "
+            f"{n_time} samples (the series spans {span})",
+            hint="a shorter discard, or a longer run",
+        )
     values = np.compress(keep, values, axis=dims.index("time"))
     r = correlation_matrix(values, time_axis=dims.index("time"), node_axis=dims.index("node"))
     n_nodes = r.shape[-1]

@@ -9,7 +9,12 @@ An observation kind is an object with
   read when ``source`` is not given (``None``: the raw variables of interest);
 - ``compute(context, name, observation, source)``: the :class:`xarray.DataArray` of one
   observation, from an :class:`~brainspec.observe.context.ObservationContext` and, for a
-  derived kind, the source's DataArray.
+  derived kind, the source's DataArray;
+- optionally ``stream(context, name, observation)``, for a kind read from the states: an object
+  whose ``feed(context)`` takes one piece of the run after the other (a context with those
+  rows) and whose ``result()`` is the DataArray, so that a long run or an exploration's members
+  are observed without holding their traces (:mod:`brainspec.observe.stream`). A kind without
+  it is computed once on the whole trace, which is then held.
 
 The built-in kinds are ``raw``, ``subsample``, ``temporal_average`` (:class:`Monitor`),
 ``bold`` (:class:`Bold`) and ``functional_connectivity`` (:class:`FunctionalConnectivity`).
@@ -33,17 +38,18 @@ brainspec.errors.SpecError: unknown observation kind 'fc_'
 
 from __future__ import annotations
 
+import contextlib
 import json
 from typing import Any
 
 import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.observe.bold import bold_signal
+from brainspec.observe.bold import Hemodynamics
 from brainspec.observe.context import TIME_IN_SECONDS
-from brainspec.observe.expressions import evaluate_expression
+from brainspec.observe.expressions import expression_function
 from brainspec.observe.fc import functional_connectivity
-from brainspec.observe.monitors import raw, subsample, temporal_average
+from brainspec.observe.monitors import period_steps, raw, subsample, temporal_average
 from brainspec.symbolic.modes import element
 
 __all__ = [
@@ -51,7 +57,7 @@ __all__ = [
     "Bold",
     "FunctionalConnectivity",
     "Monitor",
-    "interest_series",
+    "interest_stream",
     "kind_of",
     "register",
 ]
@@ -62,29 +68,62 @@ class Monitor:
 
     ``sample(values, times, period, dt)`` returns the sampled times and values; dims
     ``(time, node)`` for one variable, ``(time, variable, node)`` for several (default: the
-    variables of interest).
+    variables of interest). A ``windowed`` sampling (the temporal average) reads windows of
+    ``period``, so a piece's rows after its last whole window wait for the next piece.
     """
 
     derived = False
 
-    def __init__(self, name: str, sample, needs_period: bool):
+    def __init__(self, name: str, sample, needs_period: bool, windowed: bool = False):
         self.name = name
         self.needs_period = needs_period
+        self.windowed = windowed
         self._sample = sample
 
     def compute(self, context, name, observation, source=None):
-        variables = observation.variables or context.interest
-        return self.series(context, name, variables, observation.period)
+        return _once(self.stream(context, name, observation), context)
 
-    def series(self, context, name, variables, period):
-        """The DataArray of ``variables`` sampled with ``period``."""
-        variables, picked = context.pick(name, variables)
-        times, values = self._sample(picked, context.times, period, context.dt)
-        attrs = {"kind": self.name, "period": -1.0 if period is None else float(period)}
+    def stream(self, context, name, observation):
+        variables = observation.variables or context.interest
+        return _Sampling(self, context, name, variables, observation.period)
+
+
+class _Sampling:
+    """A monitor's samples, piece by piece."""
+
+    def __init__(self, monitor: Monitor, context, name, variables, period):
+        self.monitor, self.context, self.name, self.period = monitor, context, name, period
+        self.variables, self.index = context.indices(name, variables)
+        if period is not None:
+            self.steps = period_steps(period, context.dt)
+        self.times, self.values = [], []
+        self.waiting = None  # (times, values) after the last whole window
+
+    def feed(self, context) -> None:
+        values, times = context.trace[:, self.index], context.times
+        if self.monitor.windowed:
+            if self.waiting is not None:
+                times = np.concatenate([self.waiting[0], times])
+                values = np.concatenate([self.waiting[1], values])
+            ends = np.flatnonzero(np.rint(times / context.dt).astype(np.int64) % self.steps == 0)
+            cut = int(ends[-1]) + 1 if ends.size else 0
+            self.waiting = (times[cut:], values[cut:])
+            times, values = times[:cut], values[:cut]
+        t, v = self.monitor._sample(values, times, self.period, context.dt)
+        self.times.append(t)
+        self.values.append(v)
+
+    def result(self):
+        shape = (0, len(self.index), *self.context.trace.shape[2:])
+        times = np.concatenate(self.times) if self.times else np.empty(0)
+        values = np.concatenate(self.values) if self.values else np.empty(shape)
+        period, variables = self.period, self.variables
+        attrs = {"kind": self.monitor.name, "period": -1.0 if period is None else float(period)}
         if len(variables) == 1:
             attrs["variable"] = variables[0]
-            return context.label(name, values[:, 0], ["time", "node"], times, attrs)
-        array = context.label(name, values, ["time", "variable", "node"], times, attrs)
+            return self.context.label(self.name, values[:, 0], ["time", "node"], times, attrs)
+        dims = ["time", "variable", "node"]
+        array = self.context.label(self.name, values, dims, times, attrs)
         return array.assign_coords(variable=list(variables))
 
 
@@ -99,32 +138,69 @@ class Bold:
     derived = False
 
     def compute(self, context, name, observation, source=None):
+        return _once(self.stream(context, name, observation), context)
+
+    def stream(self, context, name, observation):
+        return _Hemodynamic(context, name, observation)
+
+
+class _Hemodynamic:
+    """A BOLD observation, piece by piece: the drive of each piece through one
+    :class:`~brainspec.observe.bold.Hemodynamics`."""
+
+    def __init__(self, context, name, observation):
+        self.context, self.name, self.where = context, name, f"observation '{name}'"
         text = observation.expression or context.interest[0]
         d = context.dynamics
         if d is not None and d.number_of_modes > 1 and not observation.expression:
             text = f"mode_sum({element(context.interest[0])[0]})"  # one drive per node
-        where = f"observation '{name}'"
-        z = evaluate_expression(text, context.trace, context.states, where=where, dynamics=d)
-        params = {key: _values(p) for key, p in observation.parameters.items()}
-        to_ms = TIME_IN_SECONDS[context.scale] * 1e3
-        try:
-            times, values = bold_signal(
-                z,
-                context.dt * to_ms,
-                observation.period * to_ms,
-                times=context.times * to_ms,
-                **params,
-            )
-        except SpecError as err:
-            raise SpecError(f"{where}: {err.message}", hint=err.hint) from None
+        self.text = text
+        self.drive = expression_function(text, context.states, where=self.where, dynamics=d)
+        self.params = {key: _values(p) for key, p in observation.parameters.items()}
+        self.period = float(observation.period)
+        self.to_ms = TIME_IN_SECONDS[context.scale] * 1e3
+        diverged = "nan" if context.keep_batch else "raise"  # a sweep: that member's NaN
+        with _named(self.where):
+            self.blood = Hemodynamics(
+                context.dt * self.to_ms, self.period * self.to_ms, diverged=diverged,
+                **self.params,
+            )  # fmt: skip
+        self.times, self.values = [], []
+
+    def feed(self, context) -> None:
+        z = self.drive(context.trace)
+        with _named(self.where):
+            t, y = self.blood.feed(z, context.times * self.to_ms)
+        self.times.append(t / self.to_ms)
+        self.values.append(y)
+
+    def result(self):
+        params = self.params
         attrs = {
             "kind": "bold",
-            "period": float(observation.period),
-            "expression": text,
+            "period": self.period,
+            "expression": self.text,
             "units": "" if "V0" in params else "%",
             "parameters": json.dumps({k: np.asarray(v).tolist() for k, v in params.items()}),
         }
-        return context.label(name, values, ["time", "node"], times / to_ms, attrs)
+        times = np.concatenate(self.times) if self.times else np.empty(0)
+        values = np.concatenate(self.values)
+        return self.context.label(self.name, values, ["time", "node"], times, attrs)
+
+
+@contextlib.contextmanager
+def _named(where: str):
+    """A SpecError raised inside names the observation."""
+    try:
+        yield
+    except SpecError as err:
+        raise SpecError(f"{where}: {err.message}", hint=err.hint) from None
+
+
+def _once(stream, context):
+    """A stream fed the whole trace at once: what ``compute`` of a streamed kind is."""
+    stream.feed(context)
+    return stream.result()
 
 
 class FunctionalConnectivity:
@@ -162,10 +238,10 @@ def _every_row(values, times, period, dt):
 _RAW = Monitor("raw", _every_row, needs_period=False)
 
 
-def interest_series(context):
-    """The raw trace of the variables of interest, named ``raw``: a derived kind's default
-    source."""
-    return _RAW.series(context, "raw", context.interest, None)
+def interest_stream(context):
+    """The raw trace of the variables of interest, named ``raw``, piece by piece: a derived
+    kind's default source."""
+    return _Sampling(_RAW, context, "raw", context.interest, None)
 
 
 def _values(param) -> Any:
@@ -229,7 +305,7 @@ def kind_of(kind):
 for _kind in (
     _RAW,
     Monitor("subsample", subsample, needs_period=True),
-    Monitor("temporal_average", temporal_average, needs_period=True),
+    Monitor("temporal_average", temporal_average, needs_period=True, windowed=True),
     Bold(),
     FunctionalConnectivity(),
 ):

@@ -35,11 +35,10 @@ from dataclasses import dataclass
 
 import xarray as xr
 
-from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.context import ObservationContext
-from brainspec.observe.kinds import interest_series, kind_of
+from brainspec.observe.stream import ObservationStream
 
-__all__ = ["ObservationResult", "observe"]
+__all__ = ["ObservationResult", "observe", "results"]
 
 
 @dataclass
@@ -98,28 +97,6 @@ class ObservationResult:
         return axes[0].figure
 
 
-def _order(observations: dict) -> list[str]:
-    """Names in dependency order: every derived observation after its source."""
-    names = list(observations)
-    derived = {n for n in names if kind_of(observations[n].kind).derived}
-    for name in derived:
-        source = observations[name].source
-        if source is None:
-            continue
-        if source not in observations:
-            others = [n for n in names if n != name]
-            raise SpecError(
-                f"observation '{name}': unknown source '{source}'{did_you_mean(source, others)}",
-                hint=f"source names another observation ({', '.join(others) or 'none'})",
-            )
-        if source in derived:
-            raise SpecError(
-                f"observation '{name}': source '{source}' is itself derived "
-                f"({observations[source].kind}); name a time series"
-            )
-    return [n for n in names if n not in derived] + [n for n in names if n in derived]
-
-
 def observe(experiment, trace, times, dt: float, *, states=None):
     """Evaluate every ``experiment.observations`` entry; ``name -> ObservationResult``.
 
@@ -140,19 +117,17 @@ def observe(experiment, trace, times, dt: float, *, states=None):
     Returns
     -------
     dict
-        ``name -> ObservationResult``, in the experiment's order.
+        ``name -> ObservationResult``, in the experiment's order. An observation that cannot
+        be computed raises (a run keeps the others: see
+        :class:`~brainspec.observe.stream.ObservationStream`).
     """
-    experiment.complete()
-    context = ObservationContext.of(experiment, trace, times, dt, states)
-    observations = experiment.observations
-    done: dict[str, ObservationResult] = {}
-    for name in _order(observations):
-        obs = observations[name]
-        kind = kind_of(obs.kind)
-        source = None
-        if kind.derived:
-            source_name = obs.source or kind.default_source(observations)
-            source = done[source_name].data if source_name else interest_series(context)
-        data = kind.compute(context, name, obs, source)
-        done[name] = ObservationResult(name, obs.kind, data)
-    return {name: done[name] for name in observations}
+    whole = ObservationContext.of(experiment, trace, times, dt, states)
+    stream = ObservationStream(experiment, dt, whole.trace.shape[2], whole.states, strict=True)
+    stream(0, whole.trace, whole.times)
+    return results(experiment, stream.finish())
+
+
+def results(experiment, arrays: dict) -> dict:
+    """``name -> ObservationResult`` of the DataArrays of a stream's :meth:`finish`."""
+    kinds = {name: obs.kind for name, obs in experiment.observations.items()}
+    return {name: ObservationResult(name, kinds[name], data) for name, data in arrays.items()}

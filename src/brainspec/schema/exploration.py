@@ -79,12 +79,24 @@ REDUCTIONS = ("final", "mean", "std", "min", "max", "ptp", "dominant_frequency")
 class Exploration(SpecModel):
     """A declarative sweep over one or more axes, combined as a ``product`` or ``zip``.
 
-    ``keep`` says what is kept of each member: ``"trace"`` (the default; every ``subsample``-th
-    row) or a list of reductions computed per member and variable (``final``, ``mean``, ``std``,
-    ``min``, ``max``, ``ptp``, ``dominant_frequency`` in Hz for ms time), so that memory grows
-    with the number of members, not members x steps. ``chunk_size`` fixes how many members run
-    together (default: as many as fit the memory budget). Each member ``i`` draws its noise
-    from its own stream, seeded by ``(seed, i)``, so results do not depend on chunking.
+    Every observation of the experiment (BOLD, FC ...) is computed for every member, streamed
+    as the members run (``ExplorationResult.observations``). ``keep`` says what else is kept of
+    each member: ``"trace"`` (every ``subsample``-th row), a list of reductions computed per
+    member and variable (``final``, ``mean``, ``std``, ``min``, ``max``, ``ptp``,
+    ``dominant_frequency`` in Hz for ms time), so that memory grows with the number of members,
+    not members x steps, or ``[]`` (nothing). Left out, it is ``"trace"`` for an experiment
+    without observations and ``[]`` for one with them: traces are kept when asked. ``chunk_size`` fixes how many members run
+    together (default: as many as fit the memory budget).
+
+    ``noise`` says how members draw their noise: ``"common"`` (the default, common random
+    numbers) gives every member the noise of the experiment's single run with the same seed, so
+    a member equals the single run with its values and differences between members are the
+    parameters' doing, not the noise's; ``"independent"`` gives member ``i`` its own stream,
+    seeded by ``(seed, i)``. Either way results do not depend on chunking. In a sweep of the
+    step size the draws cannot be the same: with common noise every member follows one Brownian
+    path, drawn on the finest step (each member's increment is the sum of the finer ones), so
+    each step size must be a whole multiple of the smallest; members at the smallest step equal
+    the single run at that step.
 
     Examples
     --------
@@ -96,33 +108,65 @@ class Exploration(SpecModel):
     Traceback (most recent call last):
     ...
     brainspec.errors.SpecError: Exploration.keep: unknown reduction 'median' (did you mean 'mean' or 'min'?)
-      hint: keep 'trace' or a list of: final, mean, std, min, max, ptp, dominant_frequency
+      hint: keep 'trace' or a list of: final, mean, std, min, max, ptp, dominant_frequency; observations (BOLD, FC ...) are the experiment's, computed for every member
     """
 
     name: str | None = None
     space: ExplorationAxis | list[ExplorationAxis]
     mode: Literal["product", "zip"] = "product"
-    keep: str | list[str] = "trace"
+    keep: str | list[str] | None = None
     subsample: Annotated[int, Field(ge=1)] = 1
     chunk_size: Annotated[int, Field(ge=1)] | None = None
+    noise: Literal["common", "independent"] = "common"
 
     @field_validator("keep")
     @classmethod
-    def _check_keep(cls, value: str | list[str]) -> str | list[str]:
-        if value == "trace":
+    def _check_keep(cls, value: str | list[str] | None) -> str | list[str] | None:
+        if value is None or value == "trace":
             return value
         for item in [value] if isinstance(value, str) else value:
             if item not in REDUCTIONS:
                 raise SpecError(
                     f"unknown reduction '{item}'{did_you_mean(item, REDUCTIONS)}",
-                    hint="keep 'trace' or a list of: " + ", ".join(REDUCTIONS),
+                    hint="keep 'trace' or a list of: "
+                    + ", ".join(REDUCTIONS)
+                    + "; observations (BOLD, FC ...) are the experiment's, computed for every "
+                    "member",
                 )
         return [value] if isinstance(value, str) else value
+
+    def to_data(self) -> dict:
+        """Plain data; ``keep: []`` (nothing besides the observations) is written, not left
+        out like other empty entries, since leaving it out means the default."""
+        data = super().to_data()
+        if self.keep != []:
+            return data
+        return {k: data.get(k, []) for k in type(self).model_fields if k in data or k == "keep"}
 
     @property
     def reductions(self) -> list[str]:
         """The reductions kept (empty when the trace is kept)."""
-        return [] if self.keep == "trace" else list(self.keep)
+        return [] if self.keep in (None, "trace") else list(self.keep)
+
+    @property
+    def keeps_trace(self) -> bool:
+        """Whether each member's trace is kept (``keep`` left out counts as ``"trace"`` until
+        :meth:`resolved` says otherwise)."""
+        return self.keep in (None, "trace")
+
+    def resolved(self, observed: bool) -> Exploration:
+        """This exploration with ``keep`` given: as it is, or by default ``[]`` when the
+        experiment has observations (``observed``) and ``"trace"`` when it has none.
+
+        Examples
+        --------
+        >>> e = Exploration(space=ExplorationAxis(parameter="a", explored_values=[1.0]))
+        >>> e.resolved(observed=True).keep, e.resolved(observed=False).keep
+        ([], 'trace')
+        """
+        if self.keep is not None:
+            return self
+        return self.model_copy(update={"keep": [] if observed else "trace"})
 
     @property
     def axes(self) -> list[ExplorationAxis]:
