@@ -37,7 +37,10 @@ def observed_ring(keep=None, chunk_size=2, seed=3):
         "sub": Observation(period=10.0, variables=["x", "y"]),
         "avg": Observation(kind="temporal_average", period=35.0),  # windows cut across chunks
         "bold": Observation(
-            kind="bold", period=100.0, expression="x", parameters={"tau_s": Parameter(value=0.2)}
+            kind="bold",
+            period=100.0,
+            expression="x",
+            parameters={"tau_s": Parameter(value=0.2), "warmup": Parameter(value=200.0)},
         ),
         "fc": Observation(kind="functional_connectivity"),
         "fc_raw": Observation(
@@ -136,7 +139,8 @@ def test_a_member_that_diverges_has_nan_observations_and_the_others_numbers():
     exp = SimulationExperiment(dynamics=d)
     exp.integration.step_size, exp.integration.duration = 0.1, 400.0
     exp.observations = {"sub": Observation(period=10.0), "bold": Observation(
-        kind="bold", period=100.0, expression="0.01*x")}  # fmt: skip
+        kind="bold", period=100.0, expression="0.01*x",
+        parameters={"warmup": Parameter(value=0.0)})}  # fmt: skip
     exp.explorations["r"] = Exploration(
         space=ExplorationAxis(parameter="r", explored_values=[0.0, 5.0, -0.01])
     )

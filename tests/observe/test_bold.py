@@ -50,7 +50,7 @@ def test_steady_state_flow_is_one_plus_tau_f_z0():
     # dv/dt = 0 and ds/dt = 0 at s = 0 pin f* = 1 + z0/gamma; check via V0 = 1, k's -> v only
     p = balloon_parameters()
     assert p["tau_f"] == pytest.approx(1 / GAMMA)
-    with pytest.raises(SpecError, match="no steady state"):
+    with pytest.raises(SpecError, match="no hemodynamic steady state"):
         bold_steady_state(-1.0 / p["tau_f"] - 0.01)
 
 

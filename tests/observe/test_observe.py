@@ -40,9 +40,15 @@ def _trace(n=12_000, n_nodes=3, n_batch=1):
     return trace, times
 
 
+#: these traces are seconds long: no BOLD warm-up (tests of the warm-up are in test_bold_start)
+NO_WARMUP = {"warmup": Parameter(value=0.0)}
+
+
 def _standard():
     return {
-        "bold": Observation(imaging_modality="BOLD", period=500.0, expression="x"),
+        "bold": Observation(
+            imaging_modality="BOLD", period=500.0, expression="x", parameters=NO_WARMUP
+        ),
         "fc": Observation(kind="functional_connectivity", source="bold"),
         "sub": Observation(period=2.0, variables=["x"]),
     }
@@ -63,7 +69,7 @@ def test_observe_gives_the_documented_dims_and_values():
 
     bold = out["bold"].data
     assert bold.dims == ("time", "node")
-    t_bold, y_bold = bold_signal(trace[:, 0, :, 0], DT, 500.0, times=times)
+    t_bold, y_bold = bold_signal(trace[:, 0, :, 0], DT, 500.0, times=times, start="steady")
     assert np.array_equal(bold.coords["time"].values, t_bold)
     assert np.allclose(bold.values, y_bold, atol=1e-12)
     assert bold.shape == (24, 3) and bold.attrs["units"] == "%"
@@ -104,7 +110,9 @@ def test_variables_of_interest_are_the_default():
 def test_fc_defaults_to_the_first_bold_then_to_the_raw_states():
     trace, times = _trace()
     with_bold = {
-        "b": Observation(imaging_modality="BOLD", period=1000.0, expression="y"),
+        "b": Observation(
+            imaging_modality="BOLD", period=1000.0, expression="y", parameters=NO_WARMUP
+        ),
         "fc": Observation(kind="functional_connectivity"),
     }
     out = observe(_experiment(with_bold), trace, times, DT)
@@ -141,13 +149,13 @@ def test_bold_parameters_are_passed_through():
             imaging_modality="BOLD",
             period=500.0,
             expression="2*x",
-            parameters={"tau_o": Parameter(value=[0.9, 1.0, 1.1])},
+            parameters={"tau_o": Parameter(value=[0.9, 1.0, 1.1]), **NO_WARMUP},
         )
     }
     trace, times = _trace(n=3000)
     data = observe(_experiment(obs), trace, times, DT)["bold"].data
     z = 2 * trace[:, 0, :, 0]
-    _, y = bold_signal(z, DT, 500.0, tau_o=np.array([0.9, 1.0, 1.1]))
+    _, y = bold_signal(z, DT, 500.0, tau_o=np.array([0.9, 1.0, 1.1]), start="steady")
     assert np.allclose(data.values, y, atol=1e-12)
 
 
@@ -182,7 +190,7 @@ def test_bold_parameters_are_passed_through():
         ({"s": Observation(period=2.5)}, "whole number of steps"),
         (
             {
-                "b": Observation(imaging_modality="BOLD", period=500.0),
+                "b": Observation(imaging_modality="BOLD", period=500.0, parameters=NO_WARMUP),
                 "f": Observation(
                     kind="functional_connectivity", parameters={"skip": Parameter(value=1.0)}
                 ),

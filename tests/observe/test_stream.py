@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -25,7 +27,12 @@ def experiment(n_nodes=3):
         "raw": Observation(kind="raw"),
         "sub": Observation(period=1.5, variables=["x", "y"]),
         "avg": Observation(kind="temporal_average", period=3.5),
-        "bold": Observation(kind="bold", period=50.0, expression="x + 0.5"),
+        "bold": Observation(
+            kind="bold",
+            period=50.0,
+            expression="x + 0.5",
+            parameters={"warmup": Parameter(value=0.0)},
+        ),
         "fc": Observation(kind="functional_connectivity", source="sub"),
         "fc_bold": Observation(kind="functional_connectivity"),
     }
@@ -45,7 +52,7 @@ def test_pieces_give_the_observations_of_the_whole_trace(cuts):
     whole = observe(exp, values, times, DT)
     stream = ObservationStream(exp, DT, n_nodes=3)
     edges = [0, *[c for c in cuts if 0 < c < len(times)], len(times)]
-    for a, b in zip(edges, edges[1:], strict=False):
+    for a, b in itertools.pairwise(edges):
         stream(a, values[a:b])
     pieces = stream.finish()
     assert list(pieces) == list(whole) and not stream.failures
@@ -80,7 +87,7 @@ def test_a_kind_without_a_stream_sees_the_whole_trace():
     try:
         exp = experiment()
         exp.observations = {"peak": Observation(kind="test_peak")}
-        values, times = trace()
+        values, _times = trace()
         stream = ObservationStream(exp, DT, n_nodes=3)
         stream(0, values[:5])
         stream(5, values[5:])
@@ -109,7 +116,7 @@ def test_a_derived_observation_of_a_failed_source_fails_with_it():
     stream = ObservationStream(exp, DT, n_nodes=3)
     stream(0, values)
     done = stream.finish()
-    assert "diverged" in stream.failures["bold"]
+    assert "no hemodynamic steady state" in stream.failures["bold"]
     assert "source 'bold' could not be computed" in stream.failures["fc_bold"]
     assert {"raw", "sub", "avg", "fc"} == set(done)
 

@@ -66,6 +66,7 @@ __all__ = [
     "bold_steady_state",
     "heun_step",
     "signal",
+    "steady_state",
     "step_constants",
 ]
 
@@ -177,6 +178,27 @@ def signal(v, q, V0, k1, k2, k3):
     return V0 * (k1 * (1 - q) + k2 * (1 - q / v) + k3 * (1 - v))
 
 
+def steady_state(z0, p: Mapping) -> np.ndarray:
+    """The hemodynamic steady state ``(f, v, q)`` (``s = 0``) under a constant drive ``z0``,
+    for the parameters ``p`` of :func:`balloon_parameters` (see :func:`bold_steady_state`).
+
+    Examples
+    --------
+    >>> steady_state(0.0, balloon_parameters()).tolist()
+    [1.0, 1.0, 1.0]
+    """
+    f = 1.0 + p["tau_f"] * np.asarray(z0, dtype=float)
+    if np.any(f <= 0):
+        raise SpecError(
+            f"no hemodynamic steady state: inflow 1 + tau_f z0 must be positive (min z0 = "
+            f"{np.min(z0):g})",
+            hint="shift or scale the BOLD drive so that it stays above -1/tau_f",
+        )
+    v = f ** p["alpha"]
+    q = v * (1.0 - (1.0 - p["E0"]) ** (1.0 / f)) / p["E0"]
+    return np.stack(np.broadcast_arrays(f, v, q))
+
+
 def bold_steady_state(z0, **params):
     r"""The resting BOLD value under a constant input ``z0`` (analytic).
 
@@ -204,11 +226,7 @@ def bold_steady_state(z0, **params):
     True
     """
     p = balloon_parameters(**params)
-    f = 1.0 + p["tau_f"] * np.asarray(z0, dtype=float)
-    if np.any(f <= 0):
-        raise SpecError(f"no steady state: inflow 1 + tau_f z0 must be positive (z0 = {z0})")
-    v = f ** p["alpha"]
-    q = v * (1.0 - (1.0 - p["E0"]) ** (1.0 / f)) / p["E0"]
+    _, v, q = steady_state(z0, p)
     return bold_equation(v, q, p)
 
 
@@ -259,6 +277,7 @@ def bold_signal(
     *,
     times: np.ndarray | None = None,
     backend: str = "auto",
+    start: str = "rest",
     **params,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The BOLD signal of a neural signal ``z``, sampled every ``period_ms`` (the TR).
@@ -278,6 +297,10 @@ def bold_signal(
     backend
         ``"numpy"`` (the reference loop), ``"numba"`` (the same scheme compiled, per region), or
         ``"auto"``: numba when installed and the run is long (over 10**6 region-steps).
+    start
+        ``"rest"``: the hemodynamics start at rest (``s = 0, f = v = q = 1``, as if the drive
+        had been 0 until then); ``"steady"``: at the steady state of each region's first drive
+        value (:func:`bold_steady_state`), so a drive that is already on does not switch on.
     **params
         Overrides of :data:`DEFAULTS`, ``field_strength`` (see :func:`balloon_parameters`).
 
@@ -303,15 +326,15 @@ def bold_signal(
         raise SpecError("bold_signal needs a time series (time first)")
     if times is None:
         times = (np.arange(z.shape[0]) + 1) * dt_ms
-    return Hemodynamics(dt_ms, period_ms, backend=backend, **params).feed(z, times)
+    return Hemodynamics(dt_ms, period_ms, backend=backend, start=start, **params).feed(z, times)
 
 
 class Hemodynamics:
     """The hemodynamic state of every region, advanced by :meth:`feed` one piece of the neural
     drive after the other (what a streamed observation does); :func:`bold_signal` is one feed.
 
-    The state starts at rest at the first feed; each later feed continues where the last one
-    stopped (its first step takes the drive at the previous piece's last row), so pieces give
+    The state starts at the first feed, at rest or at the steady state of each region's first
+    drive value (``start="steady"``); each later feed continues where the last one stopped (its first step takes the drive at the previous piece's last row), so pieces give
     the numbers of the whole series at once. Hemodynamics that leave their domain raise a
     :class:`~brainspec.SimulationError`, or with ``diverged="nan"`` (regions that are members
     of a sweep) give NaN for those regions only.
@@ -328,10 +351,20 @@ class Hemodynamics:
     """
 
     def __init__(
-        self, dt_ms: float, period_ms: float, *, backend: str = "auto", diverged="raise", **params
+        self,
+        dt_ms: float,
+        period_ms: float,
+        *,
+        backend: str = "auto",
+        start: str = "rest",
+        diverged: str = "raise",
+        **params,
     ):
         if backend not in ("auto", "numpy", "numba"):
             raise SpecError(f"unknown BOLD backend '{backend}'", hint="use auto, numpy or numba")
+        if start not in ("rest", "steady"):
+            raise SpecError(f"unknown BOLD start '{start}'", hint="use 'rest' or 'steady'")
+        self.start = start
         self.raises = diverged == "raise"
         self.dt_ms = dt_ms
         self.m = period_steps(period_ms, dt_ms, "BOLD period (TR)")
@@ -354,9 +387,11 @@ class Hemodynamics:
         rows = np.flatnonzero(take)
         if self.state is None:
             shape = np.broadcast_shapes(z.shape[1:], *(np.shape(p[k]) for k in DEFAULTS))
+            self.z_prev = np.broadcast_to(z[0], shape).copy() if n else np.zeros(shape)
             self.state = np.ones((4, *shape))
             self.state[0] = 0.0
-            self.z_prev = np.broadcast_to(z[0], shape).copy() if n else np.zeros(shape)
+            if self.start == "steady":
+                self.state[1:] = steady_state(self.z_prev, p)
             if self.backend == "auto":
                 size = n * int(np.prod(shape, dtype=np.int64))
                 self.backend = "numba" if size > 10**6 and _numba_installed() else "numpy"

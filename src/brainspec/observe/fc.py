@@ -34,11 +34,18 @@ __all__ = ["correlation_matrix", "functional_connectivity"]
 def correlation_matrix(x: np.ndarray, *, time_axis: int = 0, node_axis: int = -1) -> np.ndarray:
     """Pearson correlations between the nodes of ``x``: shape ``(*other axes, node, node)``.
 
+    A node that does not vary (its fluctuations below 1e-10 of its magnitude: rounding) has no
+    correlation with anything: its row and column are NaN, never the correlation of rounding
+    errors.
+
     Examples
     --------
     >>> x = np.array([[0.0, 1.0, 2.0], [1.0, 0.0, 4.0]]).T      # (time 3, node 2)
     >>> correlation_matrix(x).round(3).tolist()
     [[1.0, 0.721], [0.721, 1.0]]
+    >>> flat = np.stack([np.arange(4.0), np.full(4, 0.3) + [0, 1e-17, 0, 0]], axis=1)
+    >>> correlation_matrix(flat).tolist()
+    [[1.0, nan], [nan, nan]]
     """
     x = np.asarray(x, dtype=float)
     if x.ndim < 2:
@@ -52,6 +59,8 @@ def correlation_matrix(x: np.ndarray, *, time_axis: int = 0, node_axis: int = -1
         raise SpecError(f"functional connectivity needs at least 2 samples, not {x.shape[-1]}")
     xc = x - x.mean(axis=-1, keepdims=True)
     norm = np.sqrt(np.einsum("...it,...it->...i", xc, xc))
+    scale = np.sqrt(x.shape[-1]) * np.abs(x).max(axis=-1)
+    norm = np.where(norm > 1e-10 * scale, norm, np.nan)  # a constant node: no correlation
     with np.errstate(invalid="ignore", divide="ignore"):
         unit = xc / norm[..., None]
         r = np.einsum("...it,...jt->...ij", unit, unit)

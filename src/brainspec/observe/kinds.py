@@ -57,6 +57,7 @@ __all__ = [
     "Bold",
     "FunctionalConnectivity",
     "Monitor",
+    "default_warmup",
     "interest_stream",
     "kind_of",
     "register",
@@ -131,7 +132,14 @@ class Bold:
     """The Balloon-Windkessel BOLD signal sampled every ``period`` (the TR), dims
     ``(time, node)``; driven by ``expression`` of the states (default: the first variable of
     interest, summed over modes), parameters from ``parameters`` (see
-    :mod:`brainspec.observe.bold`)."""
+    :mod:`brainspec.observe.bold`).
+
+    The hemodynamics start at the steady state of each region's drive at the first recorded
+    row (after the experiment's transient), so a drive that is on does not switch on; and the
+    samples of a warm-up are dropped, because the neural transient that every region shares
+    still passes through the hemodynamics and would correlate them: ``parameters: {warmup:
+    {value: ...}}`` in the run's time unit, by default :func:`default_warmup` (at least 20 s).
+    """
 
     name = "bold"
     needs_period = True
@@ -157,35 +165,71 @@ class _Hemodynamic:
         self.text = text
         self.drive = expression_function(text, context.states, where=self.where, dynamics=d)
         self.params = {key: _values(p) for key, p in observation.parameters.items()}
+        warmup = self.params.pop("warmup", None)
         self.period = float(observation.period)
         self.to_ms = TIME_IN_SECONDS[context.scale] * 1e3
         diverged = "nan" if context.keep_batch else "raise"  # a sweep: that member's NaN
         with _named(self.where):
             self.blood = Hemodynamics(
-                context.dt * self.to_ms, self.period * self.to_ms, diverged=diverged,
-                **self.params,
+                context.dt * self.to_ms, self.period * self.to_ms, start="steady",
+                diverged=diverged, **self.params,
             )  # fmt: skip
+        if warmup is None:
+            warmup = default_warmup(self.blood.p) / self.to_ms
+        elif np.ndim(warmup) or warmup < 0:
+            raise SpecError(f"{self.where}: warmup must be one number, not negative")
+        self.warmup = float(warmup)
+        self.first_time = None
         self.times, self.values = [], []
 
     def feed(self, context) -> None:
+        if not len(context.times):
+            return
+        if self.first_time is None:
+            self.first_time = float(context.times[0])
         z = self.drive(context.trace)
         with _named(self.where):
             t, y = self.blood.feed(z, context.times * self.to_ms)
-        self.times.append(t / self.to_ms)
-        self.values.append(y)
+        t = t / self.to_ms
+        kept = t >= self.first_time + self.warmup - 1e-9 * self.period
+        self.times.append(t[kept])
+        self.values.append(y[kept])
 
     def result(self):
         params = self.params
         attrs = {
             "kind": "bold",
             "period": self.period,
+            "warmup": self.warmup,
+            "start": "steady state of the first drive",
             "expression": self.text,
             "units": "" if "V0" in params else "%",
             "parameters": json.dumps({k: np.asarray(v).tolist() for k, v in params.items()}),
         }
-        times = np.concatenate(self.times) if self.times else np.empty(0)
+        if not self.times or not sum(t.size for t in self.times):
+            run = f"{self.context.times[-1]:g}" if len(self.context.times) else "no time"
+            raise SpecError(
+                f"{self.where}: no BOLD sample after the warm-up of {self.warmup:g} "
+                f"{self.context.scale} (the run records {run})",
+                hint="a longer run, or parameters: {warmup: {value: ...}} shorter",
+            )
+        times = np.concatenate(self.times)
         values = np.concatenate(self.values)
         return self.context.label(self.name, values, ["time", "node"], times, attrs)
+
+
+def default_warmup(params) -> float:
+    """The BOLD warm-up (ms): eight times the slowest hemodynamic time constant, at least
+    20 s (20 s with the default constants, whose slowest is tau_f = 2.44 s).
+
+    Examples
+    --------
+    >>> from brainspec.observe.bold import balloon_parameters
+    >>> default_warmup(balloon_parameters()), default_warmup(balloon_parameters(tau_o=4.0))
+    (20000.0, 32000.0)
+    """
+    slowest = max(float(np.max(params[k])) for k in ("tau_s", "tau_f", "tau_o"))
+    return 1e3 * max(20.0, 8.0 * slowest)
 
 
 @contextlib.contextmanager
