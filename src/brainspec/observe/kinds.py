@@ -17,7 +17,9 @@ An observation kind is an object with
   it is computed once on the whole trace, which is then held.
 
 The built-in kinds are ``raw``, ``subsample``, ``temporal_average`` (:class:`Monitor`),
-``bold`` (:class:`Bold`) and ``functional_connectivity`` (:class:`FunctionalConnectivity`).
+``bold`` (:class:`Bold`), and the derived ``functional_connectivity``
+(:class:`FunctionalConnectivity`), ``fcd`` (:class:`FunctionalConnectivityDynamics`) and
+``spectrum`` (:class:`Spectrum`).
 :func:`register` adds a kind object (``Observation(kind=obj)`` registers it too); the schema
 checks every ``Observation.kind`` against this registry (:func:`kind_of`). A specification
 names its kinds, so a process that reads it (a Dask worker, a later session) must register a
@@ -26,14 +28,14 @@ custom kind before it loads the file.
 Examples
 --------
 >>> sorted(KINDS)
-['bold', 'functional_connectivity', 'raw', 'subsample', 'temporal_average']
+['bold', 'fcd', 'functional_connectivity', 'raw', 'spectrum', 'subsample', 'temporal_average']
 >>> kind_of("bold").needs_period, kind_of("functional_connectivity").derived
 (True, True)
 >>> kind_of("fc_")
 Traceback (most recent call last):
 ...
-brainspec.errors.SpecError: unknown observation kind 'fc_'
-  hint: the kinds are bold, functional_connectivity, raw, subsample, temporal_average; brainspec.observe.register adds one
+brainspec.errors.SpecError: unknown observation kind 'fc_' (did you mean 'fcd'?)
+  hint: the kinds are bold, fcd, functional_connectivity, raw, spectrum, subsample, temporal_average; brainspec.observe.register adds one
 """
 
 from __future__ import annotations
@@ -43,12 +45,14 @@ import json
 from typing import Any
 
 import numpy as np
+import xarray as xr
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.bold import Hemodynamics
 from brainspec.observe.context import TIME_IN_SECONDS
 from brainspec.observe.expressions import expression_function
 from brainspec.observe.fc import functional_connectivity
+from brainspec.observe.fcd import fcd, spectrum
 from brainspec.observe.monitors import period_steps, raw, subsample, temporal_average
 from brainspec.symbolic.modes import element
 
@@ -56,7 +60,9 @@ __all__ = [
     "KINDS",
     "Bold",
     "FunctionalConnectivity",
+    "FunctionalConnectivityDynamics",
     "Monitor",
+    "Spectrum",
     "default_warmup",
     "interest_stream",
     "kind_of",
@@ -247,29 +253,95 @@ def _once(stream, context):
     return stream.result()
 
 
+def _parameters(name: str, observation, known: dict, what: str) -> dict:
+    """``observation.parameters`` as numbers, ``known`` giving each name and its default
+    (``None``: not set); an unknown name is a SpecError that lists the known ones."""
+    given = {key: p.value for key, p in observation.parameters.items()}
+    for key in given:
+        if key not in known:
+            raise SpecError(
+                f"observation '{name}': unknown parameter '{key}'{did_you_mean(key, known)}",
+                hint=f"{what} takes {', '.join(known)}",
+            )
+    return known | given
+
+
+def _first_bold(observations) -> str | None:
+    return next((n for n, o in observations.items() if o.kind == "bold"), None)
+
+
 class FunctionalConnectivity:
     """The correlation across nodes of the observation named by ``source`` (default: the first
     BOLD observation, else the raw variables of interest), dims ``(node, node_)``;
-    ``parameters: {discard: {value: ms}}`` drops an initial period."""
+    ``parameters``: ``discard`` (time dropped at the start), ``fisher_z`` (1: the Fisher z,
+    ``arctanh(r)``, of each correlation; the diagonal is then NaN)."""
 
     name = "functional_connectivity"
     needs_period = False
     derived = True
 
     def default_source(self, observations) -> str | None:
-        return next((n for n, o in observations.items() if o.kind == "bold"), None)
+        return _first_bold(observations)
 
     def compute(self, context, name, observation, source):
-        params = dict(observation.parameters)
-        discard = params.pop("discard", None)
-        if params:
-            unknown = next(iter(params))
-            raise SpecError(
-                f"observation '{name}': unknown parameter '{unknown}'"
-                f"{did_you_mean(unknown, ['discard'])}",
-                hint="a functional connectivity takes only 'discard' (time to drop at the start)",
-            )
-        data = functional_connectivity(source, discard=0.0 if discard is None else discard.value)
+        known = {"discard": 0.0, "fisher_z": 0.0}
+        params = _parameters(name, observation, known, "a functional connectivity")
+        data = functional_connectivity(source, discard=params["discard"])
+        if params["fisher_z"]:
+            diagonal = xr.DataArray(np.eye(data.sizes["node"], dtype=bool), dims=("node", "node_"))
+            with np.errstate(divide="ignore"):
+                data = np.arctanh(data.clip(-1.0, 1.0)).where(~diagonal).transpose(*data.dims)
+        data.attrs.update(kind=self.name, source=source.name, fisher_z=int(params["fisher_z"]))
+        data.name = name
+        return data
+
+
+class FunctionalConnectivityDynamics:
+    """FCD (:func:`brainspec.observe.fcd.fcd`) of the observation named by ``source``
+    (default: the first BOLD observation, else the raw variables of interest), dims
+    ``(window, window_)``; ``parameters``: ``window`` and ``step`` in the run's time unit
+    (default 60 s and 2 s)."""
+
+    name = "fcd"
+    needs_period = False
+    derived = True
+
+    def default_source(self, observations) -> str | None:
+        return _first_bold(observations)
+
+    def compute(self, context, name, observation, source):
+        second = 1.0 / TIME_IN_SECONDS[context.scale]
+        known = {"window": 60.0 * second, "step": 2.0 * second}
+        params = _parameters(name, observation, known, "an FCD")
+        with _named(f"observation '{name}'"):
+            data = fcd(source, params["window"], params["step"])
+        data.attrs.update(kind=self.name, source=source.name)
+        data.name = name
+        return data
+
+
+class Spectrum:
+    """The power spectral density (Welch; :func:`brainspec.observe.fcd.spectrum`) of the
+    observation named by ``source`` (default: the raw variables of interest), dims
+    ``(frequency, node)`` in Hz with the coordinate ``peak_frequency``; ``parameters``:
+    ``segment`` (the length of Welch's segments in the run's time unit; default a quarter of
+    the series) and ``discard`` (time dropped at the start)."""
+
+    name = "spectrum"
+    needs_period = False
+    derived = True
+
+    def default_source(self, observations) -> str | None:
+        return None
+
+    def compute(self, context, name, observation, source):
+        known = {"segment": None, "discard": 0.0}
+        params = _parameters(name, observation, known, "a spectrum")
+        times = source["time"].values
+        if params["discard"] and times.size:
+            source = source.sel(time=times[times >= times[0] + params["discard"]])
+        with _named(f"observation '{name}'"):
+            data = spectrum(source, params["segment"], time_unit=context.scale)
         data.attrs.update(kind=self.name, source=source.name)
         data.name = name
         return data
@@ -352,5 +424,7 @@ for _kind in (
     Monitor("temporal_average", temporal_average, needs_period=True, windowed=True),
     Bold(),
     FunctionalConnectivity(),
+    FunctionalConnectivityDynamics(),
+    Spectrum(),
 ):
     register(_kind)
