@@ -228,8 +228,8 @@ def main(out: Path) -> None:
     fig = diagram.plot("y0")
     fig.savefig(out / "jansen_rit_bifurcation.png", dpi=120)
 
-    section("Beyond the workshop: Jansen-Rit on a human connectome, with BOLD and FC")
-    network_section(out)
+    section("Beyond the workshop: a resting-state study on a human connectome")
+    resting_state_section(out)
 
     print(f"\nreports and figures written to {out}/")
 
@@ -244,40 +244,77 @@ def dominant_hz(result) -> float:
     return float(freqs[spectrum.argmax()])
 
 
-def network_section(out: Path) -> None:
-    """Jansen-Rit on TVB's 76-region connectome, delays from tract lengths, BOLD and its FC."""
-    from brainspec.schema import Coupling, Network, Noise, Observation
+def resting_state_section(out: Path) -> None:
+    """The resting-state study: the reduced Wong-Wang model (Deco et al. 2013) on TVB's
+    76-region connectome with delays, noise, 5 minutes of BOLD, its FC and FCD, and the FC-SC
+    correlation over a sweep of the global coupling."""
+    import matplotlib.pyplot as plt
+
+    from brainspec.observe.fcd import fcd_values
+    from brainspec.observe.measures import fc_sc_correlation, metastability, upper_triangle
+    from brainspec.plot.observations import plot_fcd, plot_matrix, plot_series
+    from brainspec.schema import Exploration, ExplorationAxis, Network, Noise, Observation
 
     if "connectivity_76" not in Network.list_db():
         print("connectivity_76 needs the tvb-data package (pip install tvb-data); skipped")
         return
+    network = Network.from_db("connectivity_76")
     experiment = SimulationExperiment(
-        dynamics=Dynamics.from_db("JansenRit"),
-        network=Network.from_db("connectivity_76"),
-        coupling=Coupling.from_db("SigmoidalJansenRit", parameters={"a": 10.0}),
+        dynamics="ReducedWongWang", network=network, coupling="Linear"
     )
-    experiment.integration.step_size = 0.1
-    experiment.integration.duration = 20_000.0
-    experiment.integration.transient_time = 1_000.0
-    experiment.integration.noise = Noise(intensity={"y4": 1e-3}, seed=42)
-    # the neural drive of the hemodynamics: the EEG-like y1 - y2 (mV), scaled to a small input
-    experiment.observations["bold"] = Observation(
-        imaging_modality="BOLD", period=500.0, expression="0.01*(y1 - y2)"
-    )
-    experiment.observations["fc"] = Observation(
-        kind="functional_connectivity",
-        source="bold",
-        parameters={"discard": {"value": 8_000.0}},  # the hemodynamic transient
+    experiment.coupling.parameters["a"].value = 0.007  # the global coupling G
+    experiment.integration.step_size = 1.0  # ms; tau_s is 100 ms
+    experiment.integration.duration = 300_000.0  # 5 minutes
+    experiment.integration.transient_time = 2_000.0
+    experiment.integration.noise = Noise(intensity={"S": 0.003}, seed=1)
+    # BOLD of the NMDA gating S every TR = 2 s; the hemodynamics start at the steady state of
+    # the first drive and the first 20 s are dropped (the default warm-up)
+    experiment.observations = {
+        "bold": Observation(kind="bold", period=2000.0, expression="S"),
+        "fc": Observation(kind="functional_connectivity"),
+        "fcd": Observation(kind="fcd", parameters={"window": {"value": 60_000.0},
+                                                   "step": {"value": 4_000.0}}),
+    }  # fmt: skip
+    couplings = [0.004, 0.006, 0.007, 0.008, 0.010]
+    experiment.explorations["G"] = Exploration(
+        space=ExplorationAxis(parameter="coupling.a", explored_values=couplings)
     )
     result = experiment.run()
-    data = result.integration.data
-    print(f"{data.sizes['node']} regions, {data.sizes['time']} steps on {data.attrs['backend']}")
-    fig = result.observations["bold"].plot()
-    fig.savefig(out / "jansen_rit_connectome_bold.png", dpi=120)
-    fig = result.observations["fc"].plot()
-    fig.savefig(out / "jansen_rit_connectome_fc.png", dpi=120)
-    fc = result.observations["fc"].data.values
-    print(f"mean FC off the diagonal: {fc[~np.eye(len(fc), dtype=bool)].mean():.3f}")
+    sweep = result.explorations["G"].observations
+    weights = np.asarray(network.weights)
+    fc_sc = fc_sc_correlation(sweep["fc"], weights)
+    meta = metastability(sweep["bold"].transpose("time", "node", ...))
+    noise = result.explorations["G"].data.attrs["noise"]
+    print(f"{network.number_of_nodes} regions, {sweep['bold'].sizes['time']} BOLD samples "
+          f"(TR 2 s) per coupling after the warm-up, {noise} noise")  # fmt: skip
+    print("   G    mean FC   FC-SC   FCD std   metastability")
+    for g in couplings:
+        pairs = upper_triangle(sweep["fc"].sel({"coupling.a": g})).values
+        spread = fcd_values(sweep["fcd"].sel({"coupling.a": g})).std()
+        print(f"{g:6.3f}   {pairs.mean():7.3f}  {float(fc_sc.sel({'coupling.a': g})):6.3f}"
+              f"   {spread:7.3f}   {float(meta.sel({'coupling.a': g})):7.3f}")  # fmt: skip
+    best = couplings[int(np.argmax(fc_sc.values))]
+    print(
+        f"the FC-SC correlation peaks at G = {best} ({float(fc_sc.max()):.2f}): the near-"
+        "critical coupling, where published values lie between 0.2 and 0.6"
+    )
+
+    fig, ax = plt.subplots(figsize=(5.0, 3.6), layout="constrained")
+    ax.plot(couplings, fc_sc.values, "o-")
+    ax.set_xlabel("global coupling G (Linear a)")
+    ax.set_ylabel("FC-SC correlation")
+    fig.savefig(out / "resting_state_fc_sc.png", dpi=130)
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.2), layout="constrained")
+    with np.errstate(divide="ignore"):
+        log_weights = np.where(weights > 0, np.log10(weights), np.nan)
+    plot_matrix(log_weights, axes[0], title="SC (connectivity_76)", label="log10 weight",
+                labels=list(network.labels), cmap="viridis", vmin=None, vmax=None)  # fmt: skip
+    plot_matrix(sweep["fc"].sel({"coupling.a": best}), axes[1], title=f"BOLD FC, G = {best}")
+    fig.savefig(out / "resting_state_fc.png", dpi=130)
+    left, _ = plot_fcd(sweep["fcd"].sel({"coupling.a": best}), title=f"FCD, G = {best}")
+    left.figure.savefig(out / "resting_state_fcd.png", dpi=130)
+    ax = plot_series(result.observations["bold"].data, nodes=[0, 1, 38, 39])
+    ax.figure.savefig(out / "resting_state_bold.png", dpi=130)
 
 
 if __name__ == "__main__":

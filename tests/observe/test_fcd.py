@@ -48,7 +48,7 @@ def test_a_process_that_switches_between_two_states_gives_two_blocks():
     a_a = matrix.values[np.ix_(in_a, in_a)][~np.eye(in_a.sum(), dtype=bool)]
     a_b = matrix.values[np.ix_(in_a, in_b)]
     assert a_a.mean() > 0.8 and abs(a_b.mean()) < 0.3
-    counts, edges = fcd_histogram(matrix, bins=[-1.0, 0.5, 1.0])
+    counts, _ = fcd_histogram(matrix, bins=[-1.0, 0.5, 1.0])
     assert counts.sum() == len(non_overlapping(matrix)) and counts[1] > 0 and counts[0] > 0
 
 

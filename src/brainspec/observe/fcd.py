@@ -3,8 +3,8 @@
 :func:`fcd`: the FC of sliding windows (``window`` long, every ``step``), each window's upper
 triangle a vector, and the Pearson correlation between those vectors: a ``(window, window_)``
 matrix whose blocks are periods of one connectivity state (Hansen et al. 2015,
-doi:10.1016/j.neuroimage.2014.11.001). :func:`fcd_histogram` is the distribution of its values
-between windows that do not overlap, the statistic fits compare. :func:`spectrum`: Welch's power
+doi:10.1016/j.neuroimage.2014.11.001). :func:`fcd_values` are its values between windows that
+do not overlap and :func:`fcd_histogram` their distribution, the statistic fits compare. :func:`spectrum`: Welch's power
 spectral density along time (``frequency`` in Hz), with the frequency of each series' peak.
 
 Series are :class:`xarray.DataArray` objects with ``time`` and ``node`` dims (a ``variable``
@@ -33,7 +33,7 @@ import xarray as xr
 from brainspec.errors import SpecError
 from brainspec.observe.fc import correlation_matrix
 
-__all__ = ["fcd", "fcd_histogram", "spectrum"]
+__all__ = ["FCD_BINS", "fcd", "fcd_histogram", "fcd_values", "spectrum"]
 
 _PER_SECOND = {"ms": 1000.0, "s": 1.0}
 
@@ -98,9 +98,29 @@ def fcd(series: xr.DataArray, window: float, step: float) -> xr.DataArray:
     return xr.DataArray(matrix, dims=[*other, "window", "window_"], coords=coords, attrs=attrs)
 
 
-def fcd_histogram(matrix: xr.DataArray, bins=np.linspace(-1.0, 1.0, 41)):
-    """``(counts, edges)`` of an FCD matrix's values between windows that share no sample
-    (``attrs["overlap"]`` or more steps apart), over all its other dims.
+def fcd_values(matrix: xr.DataArray) -> np.ndarray:
+    """An FCD matrix's finite values between windows that share no sample
+    (``attrs["overlap"]`` or more steps apart), over all its other dims, flat.
+
+    Examples
+    --------
+    >>> m = xr.DataArray(np.eye(4) * 0.5 + 0.5, dims=("window", "window_"), attrs={"overlap": 2})
+    >>> fcd_values(m).tolist()
+    [0.5, 0.5, 0.5]
+    """
+    offset = int(matrix.attrs.get("overlap", 1))
+    values = matrix.transpose(..., "window", "window_").values
+    rows, cols = np.triu_indices(values.shape[-1], k=offset)
+    picked = values[..., rows, cols].ravel()
+    return picked[np.isfinite(picked)]
+
+
+#: the default FCD histogram bins: 40 of width 0.05 over [-1, 1]
+FCD_BINS = np.linspace(-1.0, 1.0, 41)
+
+
+def fcd_histogram(matrix: xr.DataArray, bins=FCD_BINS):
+    """``(counts, edges)`` of :func:`fcd_values` (default bins :data:`FCD_BINS`).
 
     Examples
     --------
@@ -109,11 +129,7 @@ def fcd_histogram(matrix: xr.DataArray, bins=np.linspace(-1.0, 1.0, 41)):
     >>> counts.tolist()
     [3, 0]
     """
-    offset = int(matrix.attrs.get("overlap", 1))
-    values = matrix.transpose(..., "window", "window_").values
-    rows, cols = np.triu_indices(values.shape[-1], k=offset)
-    picked = values[..., rows, cols].ravel()
-    return np.histogram(picked[np.isfinite(picked)], bins=bins)
+    return np.histogram(fcd_values(matrix), bins=bins)
 
 
 def spectrum(
