@@ -6,7 +6,9 @@ An observation kind is an object with
 - ``needs_period`` (``bool``): whether an observation of this kind must give a ``period``;
 - ``derived`` (``bool``): whether it is computed from another observation (its ``source``)
   rather than from the states; then ``default_source(observations)`` names the observation
-  read when ``source`` is not given (``None``: the raw variables of interest);
+  read when ``source`` is not given (``None``: the raw variables of interest), and a derived
+  kind whose result is again a time series says so with ``series = True`` (other derived
+  observations may then read it);
 - ``compute(context, name, observation, source)``: the :class:`xarray.DataArray` of one
   observation, from an :class:`~brainspec.observe.context.ObservationContext` and, for a
   derived kind, the source's DataArray;
@@ -17,9 +19,8 @@ An observation kind is an object with
   it is computed once on the whole trace, which is then held.
 
 The built-in kinds are ``raw``, ``subsample``, ``temporal_average`` (:class:`Monitor`),
-``bold`` (:class:`Bold`), and the derived ``functional_connectivity``
-(:class:`FunctionalConnectivity`), ``fcd`` (:class:`FunctionalConnectivityDynamics`) and
-``spectrum`` (:class:`Spectrum`).
+``bold`` (:class:`Bold`), and the derived ones of :mod:`brainspec.observe.derived`:
+``functional_connectivity``, ``fcd``, ``spectrum`` and ``preprocessed``.
 :func:`register` adds a kind object (``Observation(kind=obj)`` registers it too); the schema
 checks every ``Observation.kind`` against this registry (:func:`kind_of`). A specification
 names its kinds, so a process that reads it (a Dask worker, a later session) must register a
@@ -28,41 +29,35 @@ custom kind before it loads the file.
 Examples
 --------
 >>> sorted(KINDS)
-['bold', 'fcd', 'functional_connectivity', 'raw', 'spectrum', 'subsample', 'temporal_average']
+['bold', 'fcd', 'functional_connectivity', 'preprocessed', 'raw', 'spectrum', 'subsample', 'temporal_average']
 >>> kind_of("bold").needs_period, kind_of("functional_connectivity").derived
 (True, True)
 >>> kind_of("fc_")
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown observation kind 'fc_' (did you mean 'fcd'?)
-  hint: the kinds are bold, fcd, functional_connectivity, raw, spectrum, subsample, temporal_average; brainspec.observe.register adds one
+  hint: the kinds are bold, fcd, functional_connectivity, preprocessed, raw, spectrum, subsample, temporal_average; brainspec.observe.register adds one
 """
 
 from __future__ import annotations
 
-import contextlib
 import json
 from typing import Any
 
 import numpy as np
-import xarray as xr
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.bold import Hemodynamics
 from brainspec.observe.context import TIME_IN_SECONDS
+from brainspec.observe.derived import FCD, FunctionalConnectivity, Preprocessed, Spectrum, named
 from brainspec.observe.expressions import expression_function
-from brainspec.observe.fc import functional_connectivity
-from brainspec.observe.fcd import fcd, spectrum
 from brainspec.observe.monitors import period_steps, raw, subsample, temporal_average
 from brainspec.symbolic.modes import element
 
 __all__ = [
     "KINDS",
     "Bold",
-    "FunctionalConnectivity",
-    "FunctionalConnectivityDynamics",
     "Monitor",
-    "Spectrum",
     "default_warmup",
     "interest_stream",
     "kind_of",
@@ -175,7 +170,7 @@ class _Hemodynamic:
         self.period = float(observation.period)
         self.to_ms = TIME_IN_SECONDS[context.scale] * 1e3
         diverged = "nan" if context.keep_batch else "raise"  # a sweep: that member's NaN
-        with _named(self.where):
+        with named(self.where):
             self.blood = Hemodynamics(
                 context.dt * self.to_ms, self.period * self.to_ms, start="steady",
                 diverged=diverged, **self.params,
@@ -194,7 +189,7 @@ class _Hemodynamic:
         if self.first_time is None:
             self.first_time = float(context.times[0])
         z = self.drive(context.trace)
-        with _named(self.where):
+        with named(self.where):
             t, y = self.blood.feed(z, context.times * self.to_ms)
         t = t / self.to_ms
         kept = t >= self.first_time + self.warmup - 1e-9 * self.period
@@ -238,113 +233,10 @@ def default_warmup(params) -> float:
     return 1e3 * max(20.0, 8.0 * slowest)
 
 
-@contextlib.contextmanager
-def _named(where: str):
-    """A SpecError raised inside names the observation."""
-    try:
-        yield
-    except SpecError as err:
-        raise SpecError(f"{where}: {err.message}", hint=err.hint) from None
-
-
 def _once(stream, context):
     """A stream fed the whole trace at once: what ``compute`` of a streamed kind is."""
     stream.feed(context)
     return stream.result()
-
-
-def _parameters(name: str, observation, known: dict, what: str) -> dict:
-    """``observation.parameters`` as numbers, ``known`` giving each name and its default
-    (``None``: not set); an unknown name is a SpecError that lists the known ones."""
-    given = {key: p.value for key, p in observation.parameters.items()}
-    for key in given:
-        if key not in known:
-            raise SpecError(
-                f"observation '{name}': unknown parameter '{key}'{did_you_mean(key, known)}",
-                hint=f"{what} takes {', '.join(known)}",
-            )
-    return known | given
-
-
-def _first_bold(observations) -> str | None:
-    return next((n for n, o in observations.items() if o.kind == "bold"), None)
-
-
-class FunctionalConnectivity:
-    """The correlation across nodes of the observation named by ``source`` (default: the first
-    BOLD observation, else the raw variables of interest), dims ``(node, node_)``;
-    ``parameters``: ``discard`` (time dropped at the start), ``fisher_z`` (1: the Fisher z,
-    ``arctanh(r)``, of each correlation; the diagonal is then NaN)."""
-
-    name = "functional_connectivity"
-    needs_period = False
-    derived = True
-
-    def default_source(self, observations) -> str | None:
-        return _first_bold(observations)
-
-    def compute(self, context, name, observation, source):
-        known = {"discard": 0.0, "fisher_z": 0.0}
-        params = _parameters(name, observation, known, "a functional connectivity")
-        data = functional_connectivity(source, discard=params["discard"])
-        if params["fisher_z"]:
-            diagonal = xr.DataArray(np.eye(data.sizes["node"], dtype=bool), dims=("node", "node_"))
-            with np.errstate(divide="ignore"):
-                data = np.arctanh(data.clip(-1.0, 1.0)).where(~diagonal).transpose(*data.dims)
-        data.attrs.update(kind=self.name, source=source.name, fisher_z=int(params["fisher_z"]))
-        data.name = name
-        return data
-
-
-class FunctionalConnectivityDynamics:
-    """FCD (:func:`brainspec.observe.fcd.fcd`) of the observation named by ``source``
-    (default: the first BOLD observation, else the raw variables of interest), dims
-    ``(window, window_)``; ``parameters``: ``window`` and ``step`` in the run's time unit
-    (default 60 s and 2 s)."""
-
-    name = "fcd"
-    needs_period = False
-    derived = True
-
-    def default_source(self, observations) -> str | None:
-        return _first_bold(observations)
-
-    def compute(self, context, name, observation, source):
-        second = 1.0 / TIME_IN_SECONDS[context.scale]
-        known = {"window": 60.0 * second, "step": 2.0 * second}
-        params = _parameters(name, observation, known, "an FCD")
-        with _named(f"observation '{name}'"):
-            data = fcd(source, params["window"], params["step"])
-        data.attrs.update(kind=self.name, source=source.name)
-        data.name = name
-        return data
-
-
-class Spectrum:
-    """The power spectral density (Welch; :func:`brainspec.observe.fcd.spectrum`) of the
-    observation named by ``source`` (default: the raw variables of interest), dims
-    ``(frequency, node)`` in Hz with the coordinate ``peak_frequency``; ``parameters``:
-    ``segment`` (the length of Welch's segments in the run's time unit; default a quarter of
-    the series) and ``discard`` (time dropped at the start)."""
-
-    name = "spectrum"
-    needs_period = False
-    derived = True
-
-    def default_source(self, observations) -> str | None:
-        return None
-
-    def compute(self, context, name, observation, source):
-        known = {"segment": None, "discard": 0.0}
-        params = _parameters(name, observation, known, "a spectrum")
-        times = source["time"].values
-        if params["discard"] and times.size:
-            source = source.sel(time=times[times >= times[0] + params["discard"]])
-        with _named(f"observation '{name}'"):
-            data = spectrum(source, params["segment"], time_unit=context.scale)
-        data.attrs.update(kind=self.name, source=source.name)
-        data.name = name
-        return data
 
 
 def _every_row(values, times, period, dt):
@@ -424,7 +316,8 @@ for _kind in (
     Monitor("temporal_average", temporal_average, needs_period=True, windowed=True),
     Bold(),
     FunctionalConnectivity(),
-    FunctionalConnectivityDynamics(),
+    FCD(),
     Spectrum(),
+    Preprocessed(),
 ):
     register(_kind)

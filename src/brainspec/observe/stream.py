@@ -46,10 +46,12 @@ _FAILURES = (SpecError, SimulationError, ArithmeticError, ValueError)
 
 
 def order(observations: dict) -> list[str]:
-    """Names in dependency order: every derived observation after its source (a source must
-    name another observation, one read from the states)."""
+    """Names in dependency order: every derived observation after its source. A source must
+    name another observation that is a time series: one read from the states, or a derived one
+    that gives a series (its kind's ``series``, e.g. ``preprocessed``)."""
     names = list(observations)
-    derived = {n for n in names if kind_of(observations[n].kind).derived}
+    kinds = {n: kind_of(observations[n].kind) for n in names}
+    derived = [n for n in names if kinds[n].derived]
     for name in derived:
         source = observations[name].source
         if source is None:
@@ -60,12 +62,28 @@ def order(observations: dict) -> list[str]:
                 f"observation '{name}': unknown source '{source}'{did_you_mean(source, others)}",
                 hint=f"source names another observation ({', '.join(others) or 'none'})",
             )
-        if source in derived:
+        if kinds[source].derived and not getattr(kinds[source], "series", False):
             raise SpecError(
                 f"observation '{name}': source '{source}' is itself derived "
-                f"({observations[source].kind}); name a time series"
+                f"({observations[source].kind}) and no time series; name a time series"
             )
-    return [n for n in names if n not in derived] + [n for n in names if n in derived]
+    placed = [n for n in names if not kinds[n].derived]
+    waiting = list(derived)
+    while waiting:
+        ready = [n for n in waiting if _source(n, observations, kinds) in (None, *placed)]
+        if not ready:
+            raise SpecError(
+                f"observations {', '.join(waiting)} name each other as sources in a circle",
+                hint="each derived observation needs a source that does not depend on it",
+            )
+        placed += ready
+        waiting = [n for n in waiting if n not in ready]
+    return placed
+
+
+def _source(name, observations, kinds):
+    obs = observations[name]
+    return obs.source or kinds[name].default_source(observations)
 
 
 class ObservationStream:
