@@ -45,15 +45,22 @@ import contextlib
 import dataclasses
 import logging
 import sys
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.explore.chunks import (
+    ChunkResult,
+    chunks,
+    gather,
+    gathered_observations,
+    lost,
+    merged_observations,
+)
 from brainspec.explore.reduce import ChunkSink, check_kept, kept_shape
 from brainspec.explore.sweeps import members_of
 
-__all__ = ["DEFAULT_MEMORY_BUDGET", "TASK_RETRIES", "ChunkResult", "run_chunk", "run_exploration"]
+__all__ = ["DEFAULT_MEMORY_BUDGET", "TASK_RETRIES", "run_chunk", "run_exploration"]
 
 log = logging.getLogger(__name__)
 
@@ -63,41 +70,6 @@ DEFAULT_MEMORY_BUDGET = 256 * 2**20
 #: times Dask runs a chunk's task again after it raised, before its members count as lost (a
 #: worker that dies is retried by Dask itself, ``distributed.scheduler.allowed-failures`` times)
 TASK_RETRIES = 1
-
-
-@dataclass
-class ChunkResult:
-    """What one chunk of members ``start:stop`` produced: kept data ``(members, ...)``, the
-    experiment's observations of its members (``name -> DataArray`` with a last ``batch`` dim;
-    ``observation_failures``: ``name -> reason`` for those that could not be computed) and
-    failures; ``lost`` says why a chunk has no numbers at all (``None`` when it ran).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> ChunkResult(0, 2, np.zeros((2, 1))).lost is None
-    True
-    """
-
-    start: int
-    stop: int
-    data: np.ndarray
-    failures: list[dict] = field(default_factory=list)
-    lost: str | None = None
-    observations: dict = field(default_factory=dict)
-    observation_failures: dict = field(default_factory=dict)
-
-
-def _lost(start: int, stop: int, shape: tuple, why: str, stored: bool) -> ChunkResult:
-    """Members ``start:stop`` as a chunk that has no numbers, with a reason that says so."""
-    again = (
-        "running again with the same store computes them"
-        if stored
-        else "run again to compute them (with a store, a rerun computes only lost members)"
-    )
-    reason = f"lost: the run of members {start}:{stop} failed ({why}); {again}"
-    failures = [{"member": m, "reason": reason, "lost": True} for m in range(start, stop)]
-    return ChunkResult(start, stop, np.full((stop - start, *shape), np.nan), failures, why)
 
 
 def _exploration(experiment, name: str):
@@ -150,27 +122,8 @@ def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) 
         failures += part.failures
         observed.append((index, part))
     failures.sort(key=lambda f: f["member"])
-    observations, reasons = _merged_observations(observed)
+    observations, reasons = merged_observations(observed)
     return ChunkResult(start, stop, data, failures, None, observations, reasons)
-
-
-def _merged_observations(parts: list[tuple[np.ndarray, ChunkResult]]):
-    """The observations of a chunk's parts (its members at each step size: ``(member
-    indices, result)``), in member order."""
-    import xarray as xr
-
-    reasons = {k: v for _, part in parts for k, v in part.observation_failures.items()}
-    names = [n for n in parts[0][1].observations if n not in reasons] if parts else []
-    order = np.argsort(np.concatenate([index for index, _ in parts]))
-    merged = {}
-    for name in names:
-        try:
-            joined = xr.concat([p.observations[name] for _, p in parts], dim="batch")
-        except ValueError as err:
-            reasons[name] = f"observation '{name}': members with other step sizes differ ({err})"
-            continue
-        merged[name] = joined.isel(batch=order)
-    return merged, reasons
 
 
 def _noise_substeps(dt: float, finest: float) -> int:
@@ -370,17 +323,17 @@ def run_exploration(
             if sink.seed is None:
                 sink.seed = seed
             seed, pending = sink.seed, sink.pending()
-        chunks = _chunks(pending, size)
+        todo = chunks(pending, size)
         log.info("exploration %s: %d of %d members to run, in %d chunks of up to %d",
-                 name, pending.size, members.size, len(chunks), size)  # fmt: skip
+                 name, pending.size, members.size, len(todo), size)  # fmt: skip
         bar = _progress(members.size, progress, name)
         if bar is not None:
             bar.update(members.size - pending.size)
-        kept = _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, bar)
+        kept = _run_chunks(experiment, name, todo, backend, seed, client, sink, shape, bar)
         if bar is not None:
             bar.close()
-        data, failures = _gather(kept, sink, shape)
-        observations, observation_failures = _gathered_observations(kept)
+        data, failures = gather(kept, sink, shape)
+        observations, observation_failures = gathered_observations(kept)
     lost = sum(bool(f["lost"]) for f in failures)
     log.info("exploration %s: %d members, %d failed, %d lost",
              name, members.size, len(failures) - lost, lost)  # fmt: skip
@@ -407,19 +360,6 @@ def _one_backend(experiment, plan, n_members: int, backend: str) -> str:
         return get_backend("auto", adaptive=integ.method.lower()).NAME
     every = np.broadcast_to(plan.x0, (*plan.x0.shape[:-1], max(1, n_members)))  # no copy
     return get_backend("auto", plan=dataclasses.replace(plan, x0=every)).NAME
-
-
-def _chunks(pending: np.ndarray, size: int) -> list[tuple[int, int]]:
-    """``(start, stop)`` of each run of consecutive ``pending`` members (ascending), cut where
-    a chunk of ``size`` members from member 0 on would end.
-
-    >>> _chunks(np.array([0, 1, 2, 3, 4, 6, 7]), 3)
-    [(0, 3), (3, 5), (6, 8)]
-    """
-    if not pending.size:
-        return []
-    cuts = np.flatnonzero((np.diff(pending) != 1) | (pending[1:] % size == 0)) + 1
-    return [(int(run[0]), int(run[-1]) + 1) for run in np.split(pending, cuts)]
 
 
 def _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, bar):
@@ -450,56 +390,9 @@ def _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, ba
         except Exception as err:
             log.debug("exploration %s: the run of members %d:%d raised", name, start, stop,
                       exc_info=True)  # fmt: skip
-            result = _lost(start, stop, shape, f"{type(err).__name__}: {err}", sink is not None)
+            result = lost(start, stop, shape, f"{type(err).__name__}: {err}", sink is not None)
         finished(result)
     return kept
-
-
-def _gather(kept: list[ChunkResult], sink, shape) -> tuple[np.ndarray, list[dict]]:
-    """Every member's data and the failures, from the chunks in memory or from the store."""
-    if sink is None:
-        kept.sort(key=lambda r: r.start)
-        data = np.concatenate([r.data for r in kept]) if kept else np.empty((0, *shape))
-        return data, [f for r in kept for f in r.failures]
-    data, failures, done = sink.read()
-    lost = [f for r in kept for f in r.failures]
-    known = {f["member"] for f in failures + lost}
-    failures += lost + [
-        {"member": int(m), "reason": "not in the store (its run did not finish)", "lost": True}
-        for m in np.flatnonzero(~done)
-        if m not in known
-    ]
-    return data, sorted(failures, key=lambda f: f["member"])
-
-
-def _gathered_observations(kept: list[ChunkResult]) -> tuple[dict, dict]:
-    """Every member's observations (``name -> DataArray``, members on the last ``batch``
-    dim) and ``name -> reason`` for those that failed, from the chunks in member order: a
-    chunk that was lost, or where an observation failed, gives its members NaN."""
-    import xarray as xr
-
-    chunks = sorted(kept, key=lambda r: r.start)
-    names = list(
-        dict.fromkeys(n for r in chunks for n in [*r.observations, *r.observation_failures])
-    )
-    arrays, reasons = {}, {}
-    for name in names:
-        template = next((r.observations[name] for r in chunks if name in r.observations), None)
-        why = [f"members {r.start}:{r.stop}: {r.observation_failures[name]}"
-               for r in chunks if name in r.observation_failures]  # fmt: skip
-        if why:
-            reasons[name] = "; ".join(why)
-        if template is None:
-            continue
-        parts = []
-        for r in chunks:
-            part = r.observations.get(name)
-            if part is None:
-                gap = template.isel(batch=[0] * (r.stop - r.start))
-                part = xr.full_like(gap, np.nan)
-            parts.append(part)
-        arrays[name] = xr.concat(parts, dim="batch") if len(parts) > 1 else parts[0]
-    return arrays, reasons
 
 
 def _run_on_cluster(client, experiment, name, todo, backend, seed, finished, shape, sink) -> None:
@@ -525,7 +418,7 @@ def _run_on_cluster(client, experiment, name, todo, backend, seed, finished, sha
                 raise
             except Exception as err:  # the task's own error, or KilledWorker
                 why = f"{type(err).__name__}: {err}"
-                result = _lost(start, stop, shape, why, sink is not None)
+                result = lost(start, stop, shape, why, sink is not None)
             finished(result)
             future.release()
     except BaseException:

@@ -34,7 +34,7 @@ Examples
 --------
 >>> import tempfile, numpy as np
 >>> from brainspec import Dynamics, SimulationExperiment
->>> from brainspec.explore.execute import ChunkResult
+>>> from brainspec.explore.chunks import ChunkResult
 >>> from brainspec.schema import Exploration, ExplorationAxis
 >>> d = Dynamics(state_variables={"x": {"equation": "-a*x", "initial_value": 1.0}},
 ...              parameters={"a": {"value": 1.0}})
@@ -179,7 +179,7 @@ class ChunkStore:
         return np.flatnonzero(~self.group["done"][:])
 
     def write(self, result) -> None:
-        """Store a finished chunk (a :class:`~brainspec.explore.execute.ChunkResult`): its data,
+        """Store a finished chunk (a :class:`~brainspec.explore.chunks.ChunkResult`): its data,
         then its members' reasons, then their done flags. A lost chunk has no numbers and is
         refused."""
         if getattr(result, "lost", None) is not None:
