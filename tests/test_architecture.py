@@ -30,6 +30,7 @@ ORDER = [
     "backends",  # numpy, numba, llvm, jax
     "engine",  # one integration: plan, backend, trace
     "observe", "render", "explore", "analysis",  # what is computed from runs and models
+    "archive",  # whole results in files (NetCDF groups, Zarr) and back
     "runner",  # a whole experiment
     "plot",  # figures
     "api",  # the facade
@@ -90,7 +91,10 @@ def test_the_specification_and_result_classes_act_through_the_facade():
         "IntegrationResult": ["plot"],
         "ExplorationResult": ["plot"],
         "ContinuationResult": ["plot"],
+        "ExperimentResult": ["save"],
+        "ObservationResult": ["plot"],
     }  # fmt: skip
     expected = {f"{cls}.{name}" for cls, names in methods.items() for name in names}
+    expected.add("load_result")  # a function of brainspec.results
     assert set(BEHAVIOUR) == expected
     assert all(f.__module__ == "brainspec.api" for f in BEHAVIOUR.values())

@@ -74,6 +74,28 @@ def _from_yaml(cls, source):
     return load_spec(cls, source)
 
 
+@_provides("ObservationResult.plot")
+def _plot_observation(result, ax=None, **kwargs):
+    from brainspec.plot.observations import plot_observation
+
+    return plot_observation(result, ax, **kwargs)
+
+
+# -- result files ------------------------------------------------------------------------------
+@_provides("ExperimentResult.save")
+def _save_result(result, path):
+    from brainspec.archive import save
+
+    return save(result, path)
+
+
+@_provides("load_result")
+def _load_result(path):
+    from brainspec.archive import load
+
+    return load(path)
+
+
 # -- analysis and plots -------------------------------------------------------------------------
 @_provides("Dynamics.jacobian")
 def _jacobian(dynamics, at=None, **fixed):

@@ -28,8 +28,6 @@ import pandas as pd
 import xarray as xr
 
 from brainspec._version import __version__
-from brainspec.budget import check_memory
-from brainspec.errors import SpecError
 from brainspec.schema.base import behaviour, data_of
 from brainspec.symbolic.modes import element
 
@@ -128,23 +126,6 @@ class IntegrationResult:
     def units(self) -> dict[str, str | None]:
         """The unit of each variable."""
         return json.loads(self.data.attrs.get("units", "{}"))
-
-    def add_observations(self, members, arrays: dict, failures: dict) -> None:
-        """Hold the members' observations (``name -> DataArray`` with the members on a last
-        ``batch`` dim) with the exploration's axes as their first dims, and ``name ->
-        reason`` for those that could not be computed."""
-        coords = _member_coords(members)
-        for name, array in arrays.items():
-            inner = [d for d in array.dims if d != "batch"]
-            values = array.transpose("batch", *inner).values
-            values = values.reshape(*members.shape, *values.shape[1:])
-            inner_coords = {k: v for k, v in array.coords.items() if "batch" not in v.dims}
-            labelled = xr.DataArray(
-                values, dims=[*members.dims, *inner], coords={**coords, **inner_coords},
-                attrs={**array.attrs, "exploration": self.name}, name=name,
-            )  # fmt: skip
-            self.observations[name] = labelled
-        self.observation_failures.update(failures)
 
     def plot(self, **kwargs):
         """One panel per variable against time, labelled with names and units; returns the Figure
@@ -247,9 +228,12 @@ class ExperimentResult:
     observation_failures: dict[str, str] = field(default_factory=dict)
 
     def save(self, path: str | Path) -> Path:
-        """Write the integration to NetCDF (or Zarr, for a ``.zarr`` path) with the experiment's
-        YAML inside (``attrs``), and the :func:`spec_hash` of that YAML's experiment, which
-        :func:`load_result` checks to notice a specification edited after the run.
+        """Write the whole result to NetCDF (or Zarr, for a ``.zarr`` path): the integration,
+        every observation, exploration (with its members' observations and failures) and
+        continuation, with the experiment's YAML inside (``attrs``, holding the noise seed the
+        run drew when it set none) and the :func:`spec_hash` of that YAML's experiment, which
+        :func:`load_result` checks to notice a specification edited after the run. The layout
+        of the file: :mod:`brainspec.archive`.
 
         Examples
         --------
@@ -262,101 +246,14 @@ class ExperimentResult:
         >>> float(load_result(path).integration.data[-1, 0]) == float(exp.run("numpy").integration.data[-1, 0])
         True
         """
-        from brainspec.io.yaml import load_spec
-        from brainspec.schema import SimulationExperiment
-
-        path = Path(path)
-        ds = self.integration.data.to_dataset(name="integration")
-        text = self.experiment.render("yaml")
-        ds.attrs["experiment_yaml"] = text
-        ds.attrs[EXPERIMENT_HASH] = spec_hash(load_spec(SimulationExperiment, text))
-        ds.attrs["brainspec_version"] = __version__
-        if path.suffix == ".zarr":  # v2 has a stable encoding of strings; every chunk is
-            # written, so that a missing one means a damaged store (see _check_chunks)
-            ds.to_zarr(path, mode="w", zarr_format=2, write_empty_chunks=True)
-        else:
-            ds.to_netcdf(path)
-        return path
-
-
-def _check_chunks(path: Path) -> None:
-    """Refuse a Zarr store that lacks chunk files: Zarr would read them as NaN."""
-    import zarr
-
-    for name, array in zarr.open_group(path, mode="r").arrays():
-        missing = array.nchunks - array.nchunks_initialized
-        if missing:
-            raise SpecError(
-                f"{path}: the Zarr store lacks {missing} of the {array.nchunks} chunks of "
-                f"'{name}' (they would read as NaN)",
-                hint="the store is damaged or was copied in part: copy it again, or run the "
-                "experiment again",
-            )
-
-
-def _read_dataset(path: Path) -> xr.Dataset:
-    """The dataset of a result file, in memory (within the memory budget)."""
-    if not path.exists():
-        raise SpecError(f"no result file at {path}")
-    is_zarr = path.suffix == ".zarr"
-    try:
-        with (xr.open_zarr if is_zarr else xr.open_dataset)(path) as ds:
-            check_memory(ds.nbytes, f"loading the result {path}")
-            if is_zarr:
-                _check_chunks(path)
-            return ds.load()
-    except SpecError:
-        raise
-    except Exception as err:  # netCDF4, zarr and numcodecs raise many types for damaged files
-        reason = (str(err).splitlines() or [""])[0].split(". ")[0][:200]
-        raise SpecError(
-            f"cannot read the result file {path}: {type(err).__name__}: {reason}",
-            hint="it is damaged, or not a result written by ExperimentResult.save "
-            "(NetCDF, or a Zarr folder for .zarr): copy it again, or run the experiment again",
-        ) from None
-
-
-def _embedded_yaml(ds: xr.Dataset, path: Path) -> str:
-    """The ``experiment_yaml`` of a result's dataset."""
-    text = ds.attrs.get("experiment_yaml")
-    if text is None:
-        raise SpecError(f"{path} is not a brainspec result (no experiment_yaml inside)")
-    if not isinstance(text, str):
-        raise SpecError(
-            f"{path}: its experiment_yaml is not text (it holds {type(text).__name__})",
-            hint="it was edited or written by another program: save the result again",
-        )
-    if "integration" not in ds:
-        raise SpecError(f"{path} is not a brainspec result (no 'integration' variable inside)")
-    return text
-
-
-def _check_hash(ds: xr.Dataset, experiment, path: Path) -> None:
-    """The embedded experiment must hash as it did when the result was saved.
-
-    Files saved before the hash was recorded are not checked.
-    """
-    recorded = ds.attrs.get(EXPERIMENT_HASH)
-    actual = spec_hash(experiment)
-    if recorded is None or str(recorded) == actual:
-        return
-    written = ds.attrs.get("brainspec_version", "an unknown version")
-    versions = (
-        f"; the file was written by brainspec {written}, this is {__version__}"
-        if written != __version__
-        else ""
-    )
-    raise SpecError(
-        f"{path}: the specification in experiment_yaml no longer matches the numbers: it "
-        f"hashes to {actual}, but {recorded} was recorded when the result was saved, so it was "
-        f"edited since (the hash detects edits; it is not a signature){versions}",
-        hint="run the edited experiment to get numbers that match it, or restore the "
-        "experiment_yaml the file was saved with",
-    )
+        return behaviour("ExperimentResult.save")(self, path)
 
 
 def load_result(path: str | Path) -> ExperimentResult:
     """Read a result written by :meth:`ExperimentResult.save`; ``.experiment`` can be re-run.
+
+    Every part of the result comes back (:mod:`brainspec.archive`); files that hold only the
+    integration, as earlier versions wrote them, are read too.
 
     Raises
     ------
@@ -365,14 +262,4 @@ def load_result(path: str | Path) -> ExperimentResult:
         inside is invalid, or when it was edited after the save (its :func:`spec_hash` is no
         longer the one recorded then; a check against edits, not a signature).
     """
-    from brainspec.io.yaml import load_spec
-    from brainspec.schema import SimulationExperiment
-
-    path = Path(path)
-    ds = _read_dataset(path)
-    text = _embedded_yaml(ds, path)
-    experiment = load_spec(SimulationExperiment, text, name=f"{path} (experiment_yaml)")
-    _check_hash(ds, experiment, path)
-    data = ds["integration"]
-    data.attrs = dict(ds["integration"].attrs)
-    return ExperimentResult(experiment=experiment, integration=IntegrationResult(data))
+    return behaviour("load_result")(path)

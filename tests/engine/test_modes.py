@@ -222,9 +222,10 @@ def test_observations_of_a_model_with_modes():
     exp = experiment()
     exp.integration.duration = 2000 * DT
     exp.observations["avg"] = Observation(kind="temporal_average", period=0.1, variables=["x"])
-    exp.observations["bold"] = Observation(imaging_modality="BOLD", period=5.0)
+    short = {"warmup": {"value": 0.0}}  # a run of 2000 steps: no warm-up
+    exp.observations["bold"] = Observation(imaging_modality="BOLD", period=5.0, parameters=short)
     exp.observations["bold_x1"] = Observation(
-        imaging_modality="BOLD", period=5.0, expression="mode_sum(x)"
+        imaging_modality="BOLD", period=5.0, expression="mode_sum(x)", parameters=short
     )
     result = exp.run("numpy")
     avg = result.observations["avg"].data

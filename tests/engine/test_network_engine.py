@@ -205,7 +205,9 @@ def test_observations_of_a_run():
 
     exp = experiment()
     exp.integration.duration = 4000.0
-    exp.observations["bold"] = Observation(imaging_modality="BOLD", period=500.0, expression="x")
+    exp.observations["bold"] = Observation(
+        imaging_modality="BOLD", period=500.0, expression="x", parameters={"warmup": {"value": 0}}
+    )  # a 4 s run: no warm-up
     exp.observations["fc"] = Observation(kind="functional_connectivity", source="bold")
     exp.observations["sub"] = Observation(period=10.0, variables=["x"])
     res = exp.run("numpy")

@@ -39,3 +39,38 @@ def test_fcd_and_series_figures():
     ax = plot_series(x, nodes=["b", 3])
     assert [line.get_label() for line in ax.lines] == ["b", "d"]
     assert ax.get_ylabel() == "bold [%]" and ax.lines[0].get_xdata()[0] == 2.0
+
+
+def test_every_kind_of_observation_plots_itself():
+    import pytest
+
+    from brainspec import Dynamics, SimulationExperiment
+    from brainspec.errors import SpecError
+    from brainspec.observe import observe
+    from brainspec.schema.dynamics import Parameter
+    from brainspec.schema.observation import Observation
+
+    exp = SimulationExperiment(
+        dynamics=Dynamics(state_variables={"x": {"equation": "-x"}, "y": {"equation": "-y"}}),
+        network={"number_of_nodes": 3},
+    )
+    exp.observations = {
+        "sub": Observation(period=10.0, variables=["x", "y"]),
+        "bold": Observation(kind="bold", period=500.0, expression="x + 1",
+                            parameters={"warmup": Parameter(value=0.0)}),
+        "fc": Observation(kind="functional_connectivity", source="sub"),
+        "fcd": Observation(kind="fcd", source="sub", parameters={
+            "window": Parameter(value=2000.0), "step": Parameter(value=1000.0)}),
+        "psd": Observation(kind="spectrum", source="sub"),
+    }  # fmt: skip
+    rng = np.random.default_rng(0)
+    trace = rng.standard_normal((20_000, 2, 3, 1)).cumsum(axis=0) * 0.01
+    out = observe(exp, trace, np.arange(1, 20_001) * 1.0, dt=1.0)
+    assert len(out["sub"].plot().axes) == 2  # a panel per variable
+    assert out["bold"].plot().axes[0].get_ylabel() == "bold [%]"
+    assert len(out["fc"].plot().axes) == 2  # the matrix (its first variable) and its colour bar
+    fig = out["fcd"].plot()
+    assert fig.axes[0].get_xlabel() == "window centre [s]" and len(fig.axes) == 3
+    assert out["psd"].plot().axes[0].get_xlabel() == "frequency [Hz]"
+    with pytest.raises(SpecError, match="two axes"):
+        out["fcd"].plot(ax=fig.axes[0])

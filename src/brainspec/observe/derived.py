@@ -108,6 +108,8 @@ class FCD:
         params = parameters(name, observation, known, "an FCD")
         with named(f"observation '{name}'"):
             data = fcd(source, params["window"], params["step"])
+        for dim in ("window", "window_"):
+            data[dim].attrs["units"] = context.scale
         data.attrs.update(kind=self.name, source=source.name)
         data.name = name
         return data

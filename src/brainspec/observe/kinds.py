@@ -180,7 +180,7 @@ class _Hemodynamic:
         elif np.ndim(warmup) or warmup < 0:
             raise SpecError(f"{self.where}: warmup must be one number, not negative")
         self.warmup = float(warmup)
-        self.first_time = None
+        self.first_time = self.last_time = None
         self.times, self.values = [], []
 
     def feed(self, context) -> None:
@@ -188,6 +188,7 @@ class _Hemodynamic:
             return
         if self.first_time is None:
             self.first_time = float(context.times[0])
+        self.last_time = float(context.times[-1])
         z = self.drive(context.trace)
         with named(self.where):
             t, y = self.blood.feed(z, context.times * self.to_ms)
@@ -208,10 +209,14 @@ class _Hemodynamic:
             "parameters": json.dumps({k: np.asarray(v).tolist() for k, v in params.items()}),
         }
         if not self.times or not sum(t.size for t in self.times):
-            run = f"{self.context.times[-1]:g}" if len(self.context.times) else "no time"
+            span = (
+                f"from {self.first_time:g} to {self.last_time:g}"
+                if self.first_time is not None
+                else "no rows"
+            )
             raise SpecError(
                 f"{self.where}: no BOLD sample after the warm-up of {self.warmup:g} "
-                f"{self.context.scale} (the run records {run})",
+                f"{self.context.scale} (the run records {span})",
                 hint="a longer run, or parameters: {warmup: {value: ...}} shorter",
             )
         times = np.concatenate(self.times)

@@ -37,6 +37,7 @@ import xarray as xr
 
 from brainspec.observe.context import ObservationContext
 from brainspec.observe.stream import ObservationStream
+from brainspec.schema.base import behaviour
 
 __all__ = ["ObservationResult", "observe", "results"]
 
@@ -50,51 +51,10 @@ class ObservationResult:
     data: xr.DataArray
 
     def plot(self, ax=None, **kwargs):
-        """Time series: one line per node (a panel per variable); FC: a heatmap. The Figure."""
-        import matplotlib.pyplot as plt
-
-        data = self.data
-        if "node_" in data.dims:
-            matrix = data
-            extra = [d for d in data.dims if d not in ("node", "node_")]
-            if extra:
-                matrix = data.isel({d: 0 for d in extra})
-            if ax is None:
-                fig, ax = plt.subplots(figsize=(5.2, 4.4), layout="constrained")
-            fig = ax.figure
-            image = ax.imshow(
-                matrix.transpose("node", "node_").values,
-                **({"vmin": -1.0, "vmax": 1.0, "cmap": "RdBu_r"} | kwargs),
-            )
-            fig.colorbar(image, ax=ax, label="correlation")
-            labels = [str(v) for v in data.coords["node"].values]
-            if len(labels) <= 20:
-                ax.set_xticks(range(len(labels)), labels, rotation=90)
-                ax.set_yticks(range(len(labels)), labels)
-            ax.set_title(self.name)
-            return fig
-        panels = list(data.coords["variable"].values) if "variable" in data.dims else [None]
-        if ax is None:
-            fig, axes = plt.subplots(
-                len(panels), 1, sharex=True, squeeze=False, layout="constrained",
-                figsize=(6.4, 1.9 * len(panels) + 0.8),
-            )  # fmt: skip
-            axes = list(axes[:, 0])
-        else:
-            axes = [ax] * len(panels)
-        for axis, name in zip(axes, panels, strict=True):
-            series = data if name is None else data.sel(variable=name)
-            values = series.transpose("time", ...).values.reshape(series.sizes["time"], -1)
-            lines = axis.plot(data.coords["time"].values, values, **({"lw": 1.2} | kwargs))
-            if "node" in series.dims and len(lines) == series.sizes["node"] <= 10:
-                for line, label in zip(lines, series.coords["node"].values, strict=True):
-                    line.set_label(str(label))
-                axis.legend(fontsize="small", loc="upper right")
-            axis.set_ylabel(str(name) if name is not None else data.attrs.get("label", self.name))
-        unit = data.coords["time"].attrs.get("units", "")
-        axes[-1].set_xlabel(f"time [{unit}]" if unit else "time")
-        axes[0].set_title(self.name)
-        return axes[0].figure
+        """Draw it as papers do: a time series one line per node (a panel per variable), FC as
+        a labelled matrix in hemisphere order, FCD with its histogram, a spectrum in Hz
+        (:func:`brainspec.plot.observations.plot_observation`); the Figure."""
+        return behaviour("ObservationResult.plot")(self, ax=ax, **kwargs)
 
 
 def observe(experiment, trace, times, dt: float, *, states=None):

@@ -5,7 +5,9 @@
 - :func:`plot_matrix`: a labelled ``(node, node_)`` matrix with its colour bar, in that order;
 - :func:`plot_fcd`: an FCD matrix (time in s on both axes) and the histogram of its values
   between windows that share no sample;
-- :func:`plot_series`: time series (BOLD, ...) of chosen regions, labelled, with units.
+- :func:`plot_series`: time series (BOLD, ...) of chosen regions, labelled, with units;
+- :func:`plot_spectrum`: power spectral densities in Hz on a log scale, with their peaks;
+- :func:`plot_observation`: what ``ObservationResult.plot`` draws, chosen by the data's dims.
 
 Examples
 --------
@@ -17,9 +19,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from brainspec.errors import SpecError
 from brainspec.observe.fcd import fcd_histogram
 
-__all__ = ["hemisphere_order", "plot_fcd", "plot_matrix", "plot_series"]
+__all__ = [
+    "hemisphere_order",
+    "plot_fcd",
+    "plot_matrix",
+    "plot_observation",
+    "plot_series",
+    "plot_spectrum",
+]
 
 _SECONDS = {"ms": 1e-3, "s": 1.0}
 
@@ -112,3 +122,80 @@ def plot_series(data, nodes=None, ax=None, *, ylabel=None, time_unit=None):
     ax.set_ylabel(ylabel or default)
     ax.legend(fontsize="small", ncol=min(3, len(picked)), loc="upper right")
     return ax
+
+
+def plot_spectrum(data, ax=None, *, nodes=None):
+    """Draw the power spectral densities ``data`` ``(frequency, node)`` of ``nodes`` (default
+    the first six) on a log scale, each peak marked; the Axes."""
+    import matplotlib.pyplot as plt
+
+    labels = [str(v) for v in data["node"].values]
+    picked = range(min(6, len(labels))) if nodes is None else nodes
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 3.8), layout="constrained")
+    freqs = data["frequency"].values
+    values = data.transpose("frequency", "node").values
+    for i in picked:
+        (line,) = ax.semilogy(freqs[1:], values[1:, i], lw=1.0, label=labels[i])
+        if "peak_frequency" in data.coords:
+            peak = float(data.coords["peak_frequency"].values[i])
+            ax.axvline(peak, color=line.get_color(), lw=0.6, ls=":")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("power spectral density")
+    ax.legend(fontsize="small", ncol=min(3, len(picked)), loc="upper right")
+    return ax
+
+
+def plot_observation(result, ax=None, **kwargs):
+    """The figure of an :class:`~brainspec.observe.observe.ObservationResult`, by its dims: a
+    matrix ``(node, node_)`` (FC), an FCD ``(window, window_)``, a spectrum ``(frequency,
+    node)`` or a time series (one line per node, a panel per variable). Other dims (a batch,
+    a variable of an FC) are shown at their first value. The Figure."""
+    import matplotlib.pyplot as plt
+
+    data = result.data
+    shown = {"node", "node_", "window", "window_", "frequency", "time", "variable"}
+    extra = [
+        d for d in data.dims if d not in shown or ("time" not in data.dims and d == "variable")
+    ]
+    if extra:
+        data = data.isel({d: 0 for d in extra})
+    if "node_" in data.dims:
+        return plot_matrix(data, ax, title=result.name, **kwargs).figure
+    if "window" in data.dims:
+        if ax is not None:
+            raise SpecError(
+                f"observation '{result.name}': an FCD is drawn on two axes, its matrix and its "
+                "histogram",
+                hint="call .plot() without ax, or plot_fcd(data, axes=(left, right))",
+            )
+        unit = data["window"].attrs.get("units", "ms")
+        return plot_fcd(data, time_unit=unit, title=result.name)[0].figure
+    if "frequency" in data.dims:
+        axis = plot_spectrum(data, ax)
+        axis.set_title(result.name)
+        return axis.figure
+    panels = list(data.coords["variable"].values) if "variable" in data.dims else [None]
+    if ax is None:
+        _, grid = plt.subplots(
+            len(panels), 1, sharex=True, squeeze=False, layout="constrained",
+            figsize=(6.4, 1.9 * len(panels) + 0.8),
+        )  # fmt: skip
+        axes = list(grid[:, 0])
+    else:
+        axes = [ax] * len(panels)
+    units = data.attrs.get("units")
+    for axis, name in zip(axes, panels, strict=True):
+        series = data if name is None else data.sel(variable=name)
+        values = series.transpose("time", ...).values.reshape(series.sizes["time"], -1)
+        lines = axis.plot(data.coords["time"].values, values, **({"lw": 1.2} | kwargs))
+        if "node" in series.dims and len(lines) == series.sizes["node"] <= 10:
+            for line, label in zip(lines, series.coords["node"].values, strict=True):
+                line.set_label(str(label))
+            axis.legend(fontsize="small", loc="upper right")
+        label = str(name) if name is not None else data.attrs.get("label", result.name)
+        axis.set_ylabel(f"{label} [{units}]" if units else label)
+    unit = data.coords["time"].attrs.get("units", "")
+    axes[-1].set_xlabel(f"time [{unit}]" if unit else "time")
+    axes[0].set_title(result.name)
+    return axes[0].figure
