@@ -140,6 +140,11 @@ class Bold:
     samples of a warm-up are dropped, because the neural transient that every region shares
     still passes through the hemodynamics and would correlate them: ``parameters: {warmup:
     {value: ...}}`` in the run's time unit, by default :func:`default_warmup` (at least 20 s).
+
+    The drive is a rate in 1/s whose scale is the user's choice (``expression`` scales it).
+    The Balloon model was fitted for drives of order 0.1 to 1 (a steady drive of 0.1 gives
+    1.06 % signal change, 0.5 gives 3.5 %, 1 gives 5.0 %; the response saturates above); a
+    drive below ``-1/tau_f`` (-0.41) has no steady state and makes the hemodynamics diverge.
     """
 
     name = "bold"
