@@ -19,7 +19,8 @@ An observation kind is an object with
   it is computed once on the whole trace, which is then held.
 
 The built-in kinds are ``raw``, ``subsample``, ``temporal_average`` (:class:`Monitor`),
-``bold`` (:class:`Bold`), and the derived ones of :mod:`brainspec.observe.derived`:
+``bold`` (:class:`Bold`), ``eeg``, ``meg`` and ``seeg``
+(:class:`~brainspec.observe.projection.SensorProjection`), and the derived ones of :mod:`brainspec.observe.derived`:
 ``functional_connectivity``, ``fcd``, ``spectrum`` and ``preprocessed``.
 :func:`register` adds a kind object (``Observation(kind=obj)`` registers it too); the schema
 checks every ``Observation.kind`` against this registry (:func:`kind_of`). A specification
@@ -29,14 +30,14 @@ custom kind before it loads the file.
 Examples
 --------
 >>> sorted(KINDS)
-['bold', 'fcd', 'functional_connectivity', 'preprocessed', 'raw', 'spectrum', 'subsample', 'temporal_average']
+['bold', 'eeg', 'fcd', 'functional_connectivity', 'meg', 'preprocessed', 'raw', 'seeg', 'spectrum', 'subsample', 'temporal_average']
 >>> kind_of("bold").needs_period, kind_of("functional_connectivity").derived
 (True, True)
 >>> kind_of("fc_")
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown observation kind 'fc_' (did you mean 'fcd'?)
-  hint: the kinds are bold, fcd, functional_connectivity, preprocessed, raw, spectrum, subsample, temporal_average; brainspec.observe.register adds one
+  hint: the kinds are bold, eeg, fcd, functional_connectivity, meg, preprocessed, raw, seeg, spectrum, subsample, temporal_average; brainspec.observe.register adds one
 """
 
 from __future__ import annotations
@@ -52,6 +53,7 @@ from brainspec.observe.context import TIME_IN_SECONDS
 from brainspec.observe.derived import FCD, FunctionalConnectivity, Preprocessed, Spectrum, named
 from brainspec.observe.expressions import expression_function
 from brainspec.observe.monitors import period_steps, raw, subsample, temporal_average
+from brainspec.observe.projection import SensorProjection
 from brainspec.symbolic.modes import element
 
 __all__ = [
@@ -329,5 +331,6 @@ for _kind in (
     FCD(),
     Spectrum(),
     Preprocessed(),
+    *(SensorProjection(modality) for modality in ("eeg", "meg", "seeg")),
 ):
     register(_kind)

@@ -6,7 +6,10 @@ driven by ``expression`` or the first variable of interest), and ``functional_co
 (the correlation across nodes of the observation named by ``source``); ``kind`` is checked
 against the registry of :mod:`brainspec.observe.kinds`, which may hold kinds of one's own
 (``kind=`` also takes such a kind object, which is then registered). An observation with
-``imaging_modality: BOLD`` is of kind ``bold``.
+``imaging_modality: BOLD`` is of kind ``bold``, ``EEG`` of ``eeg``, ``MEG`` of ``meg`` and
+``SEEG`` (or ``iEEG``) of ``seeg``: projections of the regions' activity onto sensors through
+a ``lead_field`` (a named one such as ``"tvb-data:eeg_65"``, or a file of one's own; see
+:mod:`brainspec.observe.projection`).
 
 Examples
 --------
@@ -28,7 +31,10 @@ from brainspec.errors import SpecError
 from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.dynamics import Parameter
 
-__all__ = ["Observation"]
+__all__ = ["MODALITIES", "Observation"]
+
+#: imaging modality -> the kind of observation it is
+MODALITIES = {"BOLD": "bold", "EEG": "eeg", "MEG": "meg", "SEEG": "seeg", "IEEG": "seeg"}
 
 
 class Observation(SpecModel):
@@ -41,6 +47,7 @@ class Observation(SpecModel):
     variables: list[str] | None = None
     expression: str | None = None
     source: str | None = None
+    lead_field: str | None = None
     parameters: dict[str, Parameter] = Field(default_factory=dict)
 
     @field_validator("kind", mode="before")
@@ -54,18 +61,18 @@ class Observation(SpecModel):
     @model_validator(mode="after")
     def _kind(self) -> Observation:
         modality = (self.imaging_modality or "").upper()
+        if modality and modality not in MODALITIES:
+            raise SpecError(
+                f"imaging_modality '{self.imaging_modality}' is not supported",
+                hint=f"use one of {', '.join(MODALITIES)}, or leave it out",
+            )
         if self.kind is None:
-            if modality == "BOLD":
-                self.kind = "bold"
+            if modality:
+                self.kind = MODALITIES[modality]
             elif self.period is not None:
                 self.kind = "subsample"
             else:
                 self.kind = "raw"
-        if modality and modality != "BOLD":
-            raise SpecError(
-                f"imaging_modality '{self.imaging_modality}' is not supported",
-                hint="use 'BOLD', or leave it out",
-            )
         if behaviour("Observation.kind")(self.kind).needs_period and self.period is None:
             raise SpecError(f"a {self.kind} observation needs a period (ms)")
         for key, param in self.parameters.items():
