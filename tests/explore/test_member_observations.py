@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import xarray as xr
 
-from brainspec import Dynamics, SimulationExperiment, SpecError
+from brainspec import Dynamics, SimulationExperiment
 from brainspec.schema import Exploration, ExplorationAxis, Noise
 from brainspec.schema.dynamics import Parameter
 from brainspec.schema.observation import Observation
@@ -151,9 +152,34 @@ def test_a_member_that_diverges_has_nan_observations_and_the_others_numbers():
         assert np.isnan(values[1]).all() and np.isfinite(values[[0, 2]]).all()
 
 
-def test_a_store_refuses_observations_it_cannot_keep(tmp_path):
-    with pytest.raises(SpecError, match="not yet their observations"):
-        observed_ring().run("numpy", store=tmp_path / "s.zarr")
+def test_a_store_keeps_the_observations_and_a_resumed_sweep_reads_them(
+    swept, tmp_path, monkeypatch
+):
+    from brainspec.explore import execute
+
+    _, local = swept
+    store = tmp_path / "s.zarr"
+    calls = []
+    real = execute.run_chunk
+
+    def interrupted(*args):
+        if calls:
+            raise KeyboardInterrupt  # the second chunk never runs
+        calls.append(args[2])
+        return real(*args)
+
+    monkeypatch.setattr(execute, "run_chunk", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        observed_ring().run("numpy", store=store)
+    monkeypatch.setattr(execute, "run_chunk", lambda *a: calls.append(a[2]) or real(*a))
+    resumed = observed_ring().run("numpy", store=store).explorations["a"]
+    assert calls == [0, 2]  # the first chunk came from the store
+    for name, array in local.explorations["a"].observations.items():
+        xr.testing.assert_equal(array, resumed.observations[name])  # values, dims and coords
+    exp = observed_ring()
+    exp.observations["fc_raw"].parameters["discard"].value = 5000.0
+    broken = exp.run("numpy", store=tmp_path / "b.zarr").explorations["a"]
+    assert "members 0:2" in broken.observation_failures["fc_raw"]
 
 
 def test_observations_come_back_from_a_dask_cluster(swept):

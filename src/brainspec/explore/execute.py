@@ -297,13 +297,6 @@ def run_exploration(
     from brainspec.results import ExplorationResult
 
     exploration = _exploration(experiment, name)
-    if store is not None and experiment.observations:
-        raise SpecError(
-            f"exploration '{name}': a store keeps the members' kept data, not yet their "
-            "observations",
-            hint="run without store= (observations per member are small), or move the "
-            "observations out of the experiment and keep reductions in the store",
-        )
     members = members_of(experiment, exploration)
     plan = plan_of(experiment, batch=1)
     shape = kept_shape(exploration, plan)
@@ -333,7 +326,10 @@ def run_exploration(
         if bar is not None:
             bar.close()
         data, failures = gather(kept, sink, shape)
-        observations, observation_failures = gathered_observations(kept)
+        if sink is None:
+            observations, observation_failures = gathered_observations(kept)
+        else:  # every member's observations are in the store (NaN for those not done)
+            observations, observation_failures = sink.read_observations()
     lost = sum(bool(f["lost"]) for f in failures)
     log.info("exploration %s: %d members, %d failed, %d lost",
              name, members.size, len(failures) - lost, lost)  # fmt: skip

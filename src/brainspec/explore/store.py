@@ -12,6 +12,11 @@ member (members first):
     why a member failed (it diverged: its numbers are ``NaN``), ``""`` for a member that did not.
 ``done``
     whether the member's numbers (and reason) are written.
+``observations/<name>``
+    the experiment's observation ``name`` of every member (array ``values``, members first;
+    its dims, coordinates and attrs in the group's attrs), made when the first chunk that has
+    it is written; ``NaN`` for members not done. The group ``observations`` notes in its attrs
+    why an observation could not be computed for which members.
 
 and attrs ``format``, ``n_members``, ``chunk_size`` (the Zarr chunking) and ``seed`` (the noise
 seed, so that a resumed sweep draws the same noise).
@@ -195,8 +200,62 @@ class ChunkStore:
         for failure in result.failures:
             reasons[failure["member"] - result.start] = failure["reason"]
         data[result.start : result.stop] = result.data
+        self._write_observations(result)
         self.group["reason"][result.start : result.stop] = reasons.astype(str)
         self.group["done"][result.start : result.stop] = True
+
+    def _write_observations(self, result) -> None:
+        """Each observation of the chunk into ``observations/<name>`` (made on first use)."""
+        observations = getattr(result, "observations", {})
+        failed = getattr(result, "observation_failures", {})
+        if not observations and not failed:
+            return
+        group = self.group.require_group("observations")
+        for name, array in observations.items():
+            inner = [d for d in array.dims if d != "batch"]
+            values = array.transpose("batch", *inner).values
+            if name not in group:
+                _create_observation(group, name, array, inner, self.n_members, self.chunk_size)
+            stored = group[name]["values"]
+            if tuple(stored.shape[1:]) != values.shape[1:]:
+                raise SpecError(
+                    f"store: observation '{name}' of members {result.start}:{result.stop} has "
+                    f"shape {values.shape[1:]}, the store holds {tuple(stored.shape[1:])}",
+                    hint="use a new store for this exploration",
+                )
+            stored[result.start : result.stop] = values
+        if failed:
+            notes = dict(group.attrs.get("failures", {}))
+            for name, reason in failed.items():
+                notes[name] = "; ".join(
+                    filter(
+                        None, [notes.get(name), f"members {result.start}:{result.stop}: {reason}"]
+                    )
+                )
+            group.attrs["failures"] = notes
+
+    def read_observations(self) -> tuple[dict, dict]:
+        """``(name -> DataArray with the members on a last batch dim, name -> reason)`` of
+        the stored observations, ``NaN`` for members not done."""
+        import xarray as xr
+
+        if "observations" not in self.group:
+            return {}, {}
+        group = self.group["observations"]
+        done = self.group["done"][:]
+        arrays = {}
+        for name in json.loads(group.attrs.get("names", "[]")):
+            meta = json.loads(group[name].attrs["meta"])
+            values = group[name]["values"][:]
+            values[~done] = np.nan
+            coords = {
+                key: xr.Variable(c["dims"], np.asarray(c["values"]), attrs=c["attrs"])
+                for key, c in meta["coords"].items()
+            }
+            array = xr.DataArray(values, dims=["batch", *meta["dims"]], coords=coords,
+                                 attrs=meta["attrs"], name=name)  # fmt: skip
+            arrays[name] = array.transpose(*meta["dims"], "batch")
+        return arrays, dict(group.attrs.get("failures", {}))
 
     def read(self) -> tuple[np.ndarray, list[dict], np.ndarray]:
         """``(data, failures, done)``: every member's data (``NaN`` where not done), the failures
@@ -232,6 +291,27 @@ def _create(root, key: str, n_members: int, chunk_size: int, shape: tuple):
         {"format": FORMAT, "chunk_size": chunk, "n_members": n_members, "seed": None}
     )
     return group
+
+
+def _create_observation(group, name: str, array, inner: list, n_members: int, chunk: int):
+    """The array of observation ``name`` (members first) and its dims, coords and attrs."""
+
+    def plain(value):
+        return value.tolist() if isinstance(value, np.ndarray | np.generic) else str(value)
+
+    coords = {
+        key: {"dims": list(c.dims), "values": c.values.tolist(), "attrs": dict(c.attrs)}
+        for key, c in array.coords.items()
+        if "batch" not in c.dims
+    }
+    meta = {"dims": inner, "coords": coords, "attrs": dict(array.attrs)}
+    sub = group.require_group(name)
+    shape = tuple(array.sizes[d] for d in inner)
+    sub.create_array("values", shape=(n_members, *shape), chunks=(min(chunk, n_members), *shape),
+                     dtype="float64", fill_value=float("nan"))  # fmt: skip
+    sub.attrs["meta"] = json.dumps(meta, default=plain)
+    names = json.loads(group.attrs.get("names", "[]"))
+    group.attrs["names"] = json.dumps([*names, name])
 
 
 def _check(group, path: Path, key: str, n_members: int, shape: tuple) -> None:
