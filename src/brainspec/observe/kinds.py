@@ -19,7 +19,9 @@ An observation kind is an object with
   it is computed once on the whole trace, which is then held.
 
 The built-in kinds are ``raw``, ``subsample``, ``temporal_average`` (:class:`Monitor`),
-``bold`` (:class:`Bold`), ``eeg``, ``meg`` and ``seeg``
+``bold`` (:class:`Bold`), TVB's kernel BOLD ``bold_volterra``, ``bold_gamma``,
+``bold_double_exponential``, ``bold_mixture_of_gammas`` (:mod:`brainspec.observe.hrf`),
+``eeg``, ``meg`` and ``seeg``
 (:class:`~brainspec.observe.projection.SensorProjection`), and the derived ones of :mod:`brainspec.observe.derived`:
 ``functional_connectivity``, ``fcd``, ``spectrum`` and ``preprocessed``.
 :func:`register` adds a kind object (``Observation(kind=obj)`` registers it too); the schema
@@ -30,14 +32,14 @@ custom kind before it loads the file.
 Examples
 --------
 >>> sorted(KINDS)
-['bold', 'eeg', 'fcd', 'functional_connectivity', 'meg', 'preprocessed', 'raw', 'seeg', 'spectrum', 'subsample', 'temporal_average']
+['bold', 'bold_double_exponential', 'bold_gamma', 'bold_mixture_of_gammas', 'bold_volterra', 'eeg', 'fcd', 'functional_connectivity', 'meg', 'preprocessed', 'raw', 'seeg', 'spectrum', 'subsample', 'temporal_average']
 >>> kind_of("bold").needs_period, kind_of("functional_connectivity").derived
 (True, True)
 >>> kind_of("fc_")
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown observation kind 'fc_' (did you mean 'fcd'?)
-  hint: the kinds are bold, eeg, fcd, functional_connectivity, meg, preprocessed, raw, seeg, spectrum, subsample, temporal_average; brainspec.observe.register adds one
+  hint: the kinds are bold, bold_double_exponential, bold_gamma, bold_mixture_of_gammas, bold_volterra, eeg, fcd, functional_connectivity, meg, preprocessed, raw, seeg, spectrum, subsample, temporal_average; brainspec.observe.register adds one
 """
 
 from __future__ import annotations
@@ -52,6 +54,8 @@ from brainspec.observe.bold import Hemodynamics
 from brainspec.observe.context import TIME_IN_SECONDS
 from brainspec.observe.derived import FCD, FunctionalConnectivity, Preprocessed, Spectrum, named
 from brainspec.observe.expressions import expression_function
+from brainspec.observe.hrf import KERNELS as HRF_KERNELS
+from brainspec.observe.hrf import HRFBold
 from brainspec.observe.monitors import period_steps, raw, subsample, temporal_average
 from brainspec.observe.projection import SensorProjection
 from brainspec.symbolic.modes import element
@@ -332,5 +336,6 @@ for _kind in (
     Spectrum(),
     Preprocessed(),
     *(SensorProjection(modality) for modality in ("eeg", "meg", "seeg")),
+    *(HRFBold(kind) for kind in HRF_KERNELS),
 ):
     register(_kind)
