@@ -234,3 +234,34 @@ def test_pieces_fed_one_after_the_other_equal_the_whole_series(backend):
     parts = [blood.feed(z[a:b], times[a:b]) for a, b in itertools.pairwise(cuts)]
     np.testing.assert_array_equal(np.concatenate([t for t, _ in parts]), whole[0])
     np.testing.assert_array_equal(np.concatenate([y for _, y in parts]), whole[1])
+
+
+def test_tvbs_balloon_constants_give_tvbs_balloon_model():
+    """TVB's BalloonModel analyzer on the same drive: equal to the sampling of the drive (TVB
+    holds each sample through its step, ours interpolates it), and Friston's constants are not."""
+    pytest.importorskip("tvb.analyzers.fmri_balloon", reason="tvb-library is not installed")
+    import warnings
+
+    from tvb.analyzers.fmri_balloon import BalloonModel
+    from tvb.datatypes import connectivity
+    from tvb.datatypes.time_series import TimeSeriesRegion
+
+    t = np.arange(60_000) * 1.0  # ms
+    slow = np.sin(2 * np.pi * 0.05 * t / 1000)[:, None] * np.array([1.0, 0.5, -0.7])
+    z = 0.5 + 0.3 * slow + 0.05 * np.sin(2 * np.pi * t / 1000)[:, None]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        conn = connectivity.Connectivity(weights=np.zeros((3, 3)), tract_lengths=np.zeros((3, 3)),
+                                         region_labels=np.array(list("abc")),
+                                         centres=np.zeros((3, 3)))  # fmt: skip
+        series = TimeSeriesRegion(data=z[:, None, :, None], time=t, sample_period=1.0,
+                                  sample_period_unit="ms", connectivity=conn)  # fmt: skip
+        series.configure()
+        theirs = BalloonModel(time_series=series).evaluate().data[1:, 0, :, 0]
+    scale = np.abs(theirs).max()
+    _, ours = bold_signal(z[1:], 1.0, 1.0, times=t[1:], constants="tvb")  # from rest at t[0]
+    assert np.abs(ours - theirs).max() < 2e-4 * scale
+    _, friston = bold_signal(z[1:], 1.0, 1.0, times=t[1:])
+    assert np.abs(friston - theirs).max() > 0.1 * scale
+    with pytest.raises(SpecError, match="unknown BOLD constants 'tbv'"):
+        bold_signal(z, 1.0, 1.0, constants="tbv")

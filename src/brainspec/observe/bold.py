@@ -57,6 +57,7 @@ from brainspec.errors import SimulationError, SpecError, did_you_mean
 from brainspec.observe.monitors import period_steps
 
 __all__ = [
+    "CONSTANTS",
     "DEFAULTS",
     "FIELD_STRENGTHS",
     "Hemodynamics",
@@ -84,6 +85,14 @@ DEFAULTS: dict[str, float] = {
     "TE": 0.04,
 }
 
+#: named constant sets: ``friston`` (:data:`DEFAULTS`, Friston et al. 2000/2003's rates as time
+#: constants) and ``tvb``, the defaults of TVB's ``BalloonModel`` analyzer (tau_s 1.54 s,
+#: tau_f 1.44 s: a faster flow response than Friston's 1/0.41 = 2.44 s)
+CONSTANTS: dict[str, dict[str, float]] = {
+    "friston": DEFAULTS,
+    "tvb": DEFAULTS | {"tau_s": 1.54, "tau_f": 1.44},
+}
+
 #: per field strength (T): frequency offset nu0 (Hz, proportional to B0), intravascular
 #: relaxation slope r0 (Hz) and echo time TE (s). 1.5 T: Obata et al. 2004 / Stephan et al. 2007
 #: (SPM's and TVB's values); 3 T: the P-DCM values of Havlicek et al. 2015
@@ -98,8 +107,9 @@ FIELD_STRENGTHS: dict[float, dict[str, float]] = {
 _ALIASES = {"kappa": "tau_s", "gamma": "tau_f"}
 
 
-def balloon_parameters(**overrides) -> dict[str, np.ndarray | float]:
-    """The parameter set: :data:`DEFAULTS`, then ``field_strength``, then the overrides.
+def balloon_parameters(constants: str = "friston", **overrides) -> dict[str, np.ndarray | float]:
+    """The parameter set: the ``constants`` of :data:`CONSTANTS` (:data:`DEFAULTS`), then
+    ``field_strength``, then the overrides.
 
     Values may be numbers or arrays that broadcast against the node axes of the input.
     ``kappa`` and ``gamma`` are rates (1/s) and set ``tau_s = 1/kappa``, ``tau_f = 1/gamma``.
@@ -112,13 +122,20 @@ def balloon_parameters(**overrides) -> dict[str, np.ndarray | float]:
     (2.77264, 0.2, 0.5)
     >>> balloon_parameters(field_strength=3)["nu0"]
     80.6
+    >>> balloon_parameters("tvb")["tau_f"]
+    1.44
     >>> try:
     ...     balloon_parameters(tau_0=1.0)
     ... except ValueError as err:
     ...     print(err)
     unknown BOLD parameter 'tau_0' (did you mean 'tau_s' or 'tau_o' or 'tau_f'?)
     """
-    params: dict = dict(DEFAULTS)
+    if constants not in CONSTANTS:
+        raise SpecError(
+            f"unknown BOLD constants '{constants}'{did_you_mean(constants, CONSTANTS)}",
+            hint=f"use one of {', '.join(CONSTANTS)}",
+        )
+    params: dict = dict(CONSTANTS[constants])
     given = dict(overrides)
     field = given.pop("field_strength", None)
     if field is not None:

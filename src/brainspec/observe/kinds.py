@@ -32,14 +32,14 @@ custom kind before it loads the file.
 Examples
 --------
 >>> sorted(KINDS)
-['bold', 'bold_double_exponential', 'bold_gamma', 'bold_mixture_of_gammas', 'bold_volterra', 'eeg', 'fcd', 'functional_connectivity', 'meg', 'preprocessed', 'raw', 'seeg', 'spectrum', 'subsample', 'temporal_average']
+['bold', 'bold_double_exponential', 'bold_gamma', 'bold_mixture_of_gammas', 'bold_tvb', 'bold_volterra', 'eeg', 'fcd', 'functional_connectivity', 'meg', 'preprocessed', 'raw', 'seeg', 'spectrum', 'subsample', 'temporal_average']
 >>> kind_of("bold").needs_period, kind_of("functional_connectivity").derived
 (True, True)
 >>> kind_of("fc_")
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown observation kind 'fc_' (did you mean 'fcd'?)
-  hint: the kinds are bold, bold_double_exponential, bold_gamma, bold_mixture_of_gammas, bold_volterra, eeg, fcd, functional_connectivity, meg, preprocessed, raw, seeg, spectrum, subsample, temporal_average; brainspec.observe.register adds one
+  hint: the kinds are bold, bold_double_exponential, bold_gamma, bold_mixture_of_gammas, bold_tvb, bold_volterra, eeg, fcd, functional_connectivity, meg, preprocessed, raw, seeg, spectrum, subsample, temporal_average; brainspec.observe.register adds one
 """
 
 from __future__ import annotations
@@ -148,27 +148,33 @@ class Bold:
     {value: ...}}`` in the run's time unit, by default :func:`default_warmup` (at least 20 s).
 
     The drive is a rate in 1/s whose scale is the user's choice (``expression`` scales it).
+    The kind ``bold`` takes Friston's constants, ``bold_tvb`` those of TVB's ``BalloonModel``
+    analyzer (:data:`brainspec.observe.bold.CONSTANTS`); ``parameters`` override either.
+
     The Balloon model was fitted for drives of order 0.1 to 1 (a steady drive of 0.1 gives
     1.06 % signal change, 0.5 gives 3.5 %, 1 gives 5.0 %; the response saturates above); a
     drive below ``-1/tau_f`` (-0.41) has no steady state and makes the hemodynamics diverge.
     """
 
-    name = "bold"
     needs_period = True
     derived = False
+
+    def __init__(self, name: str = "bold", constants: str = "friston"):
+        self.name = name
+        self.constants = constants
 
     def compute(self, context, name, observation, source=None):
         return _once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
-        return _Hemodynamic(context, name, observation)
+        return _Hemodynamic(context, name, observation, self.constants)
 
 
 class _Hemodynamic:
     """A BOLD observation, piece by piece: the drive of each piece through one
     :class:`~brainspec.observe.bold.Hemodynamics`."""
 
-    def __init__(self, context, name, observation):
+    def __init__(self, context, name, observation, constants="friston"):
         self.context, self.name, self.where = context, name, f"observation '{name}'"
         text = observation.expression or context.interest[0]
         d = context.dynamics
@@ -177,6 +183,7 @@ class _Hemodynamic:
         self.text = text
         self.drive = expression_function(text, context.states, where=self.where, dynamics=d)
         self.params = {key: _values(p) for key, p in observation.parameters.items()}
+        self.constants = constants
         warmup = self.params.pop("warmup", None)
         self.period = float(observation.period)
         self.to_ms = TIME_IN_SECONDS[context.scale] * 1e3
@@ -184,7 +191,7 @@ class _Hemodynamic:
         with named(self.where):
             self.blood = Hemodynamics(
                 context.dt * self.to_ms, self.period * self.to_ms, start="steady",
-                diverged=diverged, **self.params,
+                diverged=diverged, constants=constants, **self.params,
             )  # fmt: skip
         if warmup is None:
             warmup = default_warmup(self.blood.p) / self.to_ms
@@ -216,6 +223,7 @@ class _Hemodynamic:
             "warmup": self.warmup,
             "start": "steady state of the first drive",
             "expression": self.text,
+            "constants": self.constants,
             "units": "" if "V0" in params else "%",
             "parameters": json.dumps({k: np.asarray(v).tolist() for k, v in params.items()}),
         }
@@ -331,6 +339,7 @@ for _kind in (
     Monitor("subsample", subsample, needs_period=True),
     Monitor("temporal_average", temporal_average, needs_period=True, windowed=True),
     Bold(),
+    Bold("bold_tvb", constants="tvb"),
     FunctionalConnectivity(),
     FCD(),
     Spectrum(),
