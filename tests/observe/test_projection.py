@@ -17,10 +17,11 @@ pytest.importorskip("tvb_data", reason="the named lead fields come with tvb-data
 
 @pytest.fixture(scope="module")
 def tvb_run():
-    """TVB's Generic2dOscillator on connectivity_76: its Raw trace and its EEG and MEG
-    monitors (without their default observation noise) every 1 ms."""
+    """TVB's Generic2dOscillator on connectivity_76: its Raw trace and its EEG, MEG and iEEG
+    monitors (without their default observation noise) every 1 ms; the iEEG monitor, without
+    a projection matrix, computes the point-dipole gain of tvb-data's 588 contacts."""
     pytest.importorskip("tvb.simulator.simulator", reason="tvb-library is not installed")
-    from tvb.datatypes import connectivity
+    from tvb.datatypes import connectivity, region_mapping, sensors
     from tvb.simulator import coupling, integrators, models, monitors, simulator
 
     with warnings.catch_warnings():
@@ -29,15 +30,25 @@ def tvb_run():
         conn.configure()
         eeg = monitors.EEG.from_file(period=1.0, obsnoise=None)
         meg = monitors.MEG.from_file(period=1.0, obsnoise=None)
+        seeg = monitors.iEEG(
+            sensors=sensors.SensorsInternal.from_file("seeg_588.txt"),
+            region_mapping=region_mapping.RegionMapping.from_file("regionMapping_16k_76.txt"),
+            period=1.0, obsnoise=None,
+        )  # fmt: skip
         sim = simulator.Simulator(
             model=models.Generic2dOscillator(), connectivity=conn,
             coupling=coupling.Linear(a=np.array([0.01])),
             integrator=integrators.HeunDeterministic(dt=0.1),
-            monitors=(monitors.Raw(), eeg, meg), simulation_length=100.0,
+            monitors=(monitors.Raw(), eeg, meg, seeg), simulation_length=100.0,
         )  # fmt: skip
         sim.configure()
-        (t_raw, raw), (t_eeg, e), (t_meg, m) = sim.run()
-    return t_raw, raw[:, 0, :, 0], (t_eeg, e[:, 0, :, 0]), (t_meg, m[:, 0, :, 0])
+        (t_raw, raw), *monitored = sim.run()
+    names = ("EEG", "MEG", "SEEG")
+    return (
+        t_raw,
+        raw[:, 0, :, 0],
+        {k: (t, x[:, 0, :, 0]) for k, (t, x) in zip(names, monitored, strict=True)},
+    )
 
 
 def observed(trace, times, **observations):
@@ -50,10 +61,10 @@ def observed(trace, times, **observations):
     return observe(exp, states, times, 0.1)
 
 
-@pytest.mark.parametrize("modality", ["EEG", "MEG"])
-def test_eeg_and_meg_equal_tvbs_monitors_on_the_same_trace(tvb_run, modality):
-    t_raw, v, *monitored = tvb_run
-    t_ref, ref = monitored[0] if modality == "EEG" else monitored[1]
+@pytest.mark.parametrize("modality", ["EEG", "MEG", "SEEG"])
+def test_eeg_meg_and_seeg_equal_tvbs_monitors_on_the_same_trace(tvb_run, modality):
+    t_raw, v, monitored = tvb_run
+    t_ref, ref = monitored[modality]
     obs = Observation(imaging_modality=modality, period=1.0, expression="V")
     out = observed(v, t_raw, sensors=obs)["sensors"].data
     assert out.dims == ("time", "sensor") and out.attrs["kind"] == modality.lower()
@@ -108,8 +119,10 @@ def test_a_lead_field_of_ones_own_an_average_reference_and_observation_noise(tmp
 def test_mistakes_name_the_lead_field_and_the_fix(tmp_path):
     times = (np.arange(20) + 1) * 0.1
     v = np.zeros((20, 76))
-    with pytest.raises(SpecError, match="SEEG observation needs a lead_field"):
-        observed(v, times, s=Observation(imaging_modality="SEEG", period=1.0))
+    with pytest.raises(SpecError, match="orientations for 76 or 192 regions, not 68"):
+        exp = SimulationExperiment(dynamics="Generic2dOscillator", network={"number_of_nodes": 68})
+        exp.observations = {"s": Observation(imaging_modality="SEEG", period=1.0)}
+        observe(exp, np.zeros((20, 2, 68)), times, 0.1)
     with pytest.raises(SpecError, match=r"no such file \(did you mean 'tvb-data:eeg_65'"):
         observed(v, times, s=Observation(imaging_modality="EEG", period=1.0,
                                          lead_field="tvb-data:eeg65"))  # fmt: skip

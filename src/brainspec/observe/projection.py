@@ -10,12 +10,19 @@ A region simulation is seen by sensors through a region lead field ``G`` (sensor
   ``tvb-data:eeg_65`` (the 65-electrode cap of :data:`NAMED`), ``tvb-data:eeg_62`` and
   ``tvb-data:meg_276``, with tvb-data's region mappings of 76 or 192 regions (TVB's
   connectivity_76 and connectivity_192, in their node order);
+- for **SEEG contacts** (``tvb-data:seeg_588``, ``tvb-data:seeg_39``): the point-dipole gain in a
+  homogeneous medium (Sarvas 1987, doi:10.1088/0031-9155/32/1/004, eq. 12),
+  ``G_ij = Q_j . (r_i - r_j) / (4 pi sigma |r_i - r_j|^3)``, of each contact position ``r_i``
+  and each region's centre ``r_j`` and mean dipole orientation ``Q_j`` (tvb-data's
+  connectivity of that many regions; ``sigma`` = 1 S/m, TVB's default): what TVB's iEEG
+  monitor computes when it has no projection matrix (tvb-data 3.0 ships none for SEEG);
 - from **a file of one's own**: a ``.npy``, ``.csv`` or ``.txt`` matrix of sensors x regions
-  (a region lead field already), optionally with a first column of sensor labels in a text file.
+  (a region lead field already), optionally with a first column of sensor labels in a text file;
+  :func:`point_dipole_gain` makes one from positions and orientations.
 
 A region that has no vertex in the mapping (a subcortical one) has no column in a surface lead
-field: it is refused with a message naming it (the analytic point-dipole gain that TVB adds
-for such regions needs dipole orientations, which brainspec's networks do not hold yet).
+field: it is refused with a message naming it (TVB adds the single-sphere analytic gain for
+such regions; that is not implemented here yet).
 
 Examples
 --------
@@ -33,7 +40,15 @@ import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
 
-__all__ = ["NAMED", "LeadField", "region_lead_field", "regional_gain"]
+__all__ = [
+    "CONTACTS",
+    "NAMED",
+    "LeadField",
+    "SensorProjection",
+    "point_dipole_gain",
+    "region_lead_field",
+    "regional_gain",
+]
 
 #: the lead fields tvb-data ships: name -> (sensor file, surface projection file), under its
 #: ``sensors`` and ``projectionMatrix`` folders (tvb-data 2.x)
@@ -43,11 +58,17 @@ NAMED = {
     "tvb-data:meg_276": ("meg_brainstorm_276.txt", "projection_meg_276_surface_16k.npy"),
 }
 
+#: the SEEG contact sets tvb-data ships (label x y z per line, mm), under ``sensors``
+CONTACTS = {"tvb-data:seeg_588": "seeg_588.txt", "tvb-data:seeg_39": "seeg_39.txt.bz2"}
+
+#: tvb-data's connectivities by number of regions (their centres and orientations)
+_CONNECTIVITIES = {76: "connectivity_76.zip", 192: "connectivity_192.zip"}
+
 #: tvb-data's region mappings of its 16k-vertex cortex, by number of regions
 _MAPPINGS = {76: "regionMapping_16k_76.txt", 192: "regionMapping_16k_192.txt"}
 
 #: the lead field each modality reads when the observation names none
-DEFAULTS = {"eeg": "tvb-data:eeg_65", "meg": "tvb-data:meg_276"}
+DEFAULTS = {"eeg": "tvb-data:eeg_65", "meg": "tvb-data:meg_276", "seeg": "tvb-data:seeg_588"}
 
 
 class LeadField:
@@ -72,6 +93,25 @@ def regional_gain(surface: np.ndarray, mapping: np.ndarray, n_regions: int) -> n
     return gain
 
 
+def point_dipole_gain(sensors, centres, orientations, sigma: float = 1.0) -> np.ndarray:
+    """The gain ``(sensors, regions)`` of unit dipoles at ``centres`` with ``orientations``
+    (both ``regions x 3``) at the ``sensors`` positions (``sensors x 3``), in a homogeneous
+    medium of conductivity ``sigma`` (Sarvas 1987, eq. 12).
+
+    Examples
+    --------
+    >>> point_dipole_gain([[0, 0, 2.0]], [[0, 0, 1.0]], [[0, 0, 1.0]], sigma=1 / (4 * np.pi))
+    array([[1.]])
+    """
+    sensors, centres = np.asarray(sensors, float), np.asarray(centres, float)
+    orientations = np.asarray(orientations, float)
+    a = sensors[:, None, :] - centres[None, :, :]  # (sensor, region, 3)
+    distance = np.linalg.norm(a, axis=-1)
+    if np.any(distance == 0):
+        raise SpecError("a sensor sits at a region's centre: its point-dipole gain is infinite")
+    return np.einsum("rk,srk->sr", orientations, a) / distance**3 / (4.0 * np.pi * sigma)
+
+
 def _tvb_data() -> Path:
     try:
         import tvb_data
@@ -83,12 +123,34 @@ def _tvb_data() -> Path:
     return Path(tvb_data.__file__).parent
 
 
-def _sensor_labels(path: Path) -> list[str]:
+def _sensor_rows(path: Path) -> list[list[str]]:
     import bz2
 
     raw = bz2.open(path, "rt") if path.suffix == ".bz2" else path.open(encoding="utf-8")
     with raw as lines:
-        return [line.split()[0] for line in lines if line.strip()]
+        return [line.split() for line in lines if line.strip()]
+
+
+def _sensor_labels(path: Path) -> list[str]:
+    return [row[0] for row in _sensor_rows(path)]
+
+
+def _contacts(name: str, n_regions: int) -> LeadField:
+    """The point-dipole lead field of tvb-data's SEEG contacts for its connectivity."""
+    from brainspec.network.loaders import read_tvb_zip
+
+    root = _tvb_data()
+    if n_regions not in _CONNECTIVITIES:
+        raise SpecError(
+            f"lead field '{name}': tvb-data has region orientations for "
+            f"{' or '.join(map(str, _CONNECTIVITIES))} regions, not {n_regions}",
+            hint="use connectivity_76 or connectivity_192, or point_dipole_gain for your own",
+        )
+    regions = read_tvb_zip(root / "connectivity" / _CONNECTIVITIES[n_regions])
+    rows = _sensor_rows(root / "sensors" / CONTACTS[name])
+    positions = np.array([[float(v) for v in row[1:4]] for row in rows])
+    gain = point_dipole_gain(positions, regions["centres"], regions["orientations"])
+    return LeadField(gain, [row[0] for row in rows], name)
 
 
 def _surface(path: Path) -> np.ndarray:
@@ -126,8 +188,9 @@ def _own(text: str, n_regions: int) -> LeadField:
     path = Path(text)
     if not path.exists():
         raise SpecError(
-            f"lead field '{text}': no such file{did_you_mean(text, NAMED)}",
-            hint=f"name one of {', '.join(NAMED)}, or give a .npy/.csv/.txt sensors x regions file",
+            f"lead field '{text}': no such file{did_you_mean(text, [*NAMED, *CONTACTS])}",
+            hint=f"name one of {', '.join([*NAMED, *CONTACTS])}, or give a .npy/.csv/.txt "
+            "sensors x regions file",
         )
     labels = None
     if path.suffix == ".npy":
@@ -155,6 +218,8 @@ def region_lead_field(lead_field: str, n_regions: int) -> LeadField:
     network of ``n_regions`` regions."""
     if lead_field in NAMED:
         return _named(lead_field, n_regions)
+    if lead_field in CONTACTS:
+        return _contacts(lead_field, n_regions)
     return _own(lead_field, n_regions)
 
 
@@ -193,13 +258,7 @@ class _Projected:
 
         self.kind, self.context, self.name = kind, context, name
         where = f"observation '{name}'"
-        source = observation.lead_field or DEFAULTS.get(kind)
-        if source is None:
-            raise SpecError(
-                f"{where}: a {kind.upper()} observation needs a lead_field",
-                hint="the path of a sensors x regions file (e.g. the point-dipole gain of the "
-                "contacts)",
-            )
+        source = observation.lead_field or DEFAULTS[kind]
         with named(where):
             self.lead = region_lead_field(source, len(context.labels))
         text = observation.expression or context.interest[0]
