@@ -277,41 +277,48 @@ def resting_state_section(out: Path) -> None:
     }  # fmt: skip
     couplings = [0.004, 0.006, 0.007, 0.008, 0.010]
     experiment.explorations["G"] = Exploration(
-        space=ExplorationAxis(parameter="coupling.a", explored_values=couplings)
+        space=ExplorationAxis(parameter="coupling.a", explored_values=couplings),
+        replicates=3,  # every coupling with 3 noise realisations: the measures' spread
     )
     result = experiment.run()
     sweep = result.explorations["G"].observations
     weights = np.asarray(network.weights)
-    fc_sc = fc_sc_correlation(sweep["fc"], weights)
+    fc_sc = fc_sc_correlation(sweep["fc"], weights)  # (G, replicate)
     meta = metastability(sweep["bold"].transpose("time", "node", ...))
+    mean_fc = upper_triangle(sweep["fc"]).mean("pair")
     noise = result.explorations["G"].data.attrs["noise"]
     print(f"{network.number_of_nodes} regions, {sweep['bold'].sizes['time']} BOLD samples "
-          f"(TR 2 s) per coupling after the warm-up, {noise} noise")  # fmt: skip
-    print("   G    mean FC   FC-SC   FCD std   metastability")
+          f"(TR 2 s) after the warm-up, {noise} noise, 3 replicates per coupling "
+          "(mean +- std across them)")  # fmt: skip
+    print("   G        mean FC         FC-SC        FCD std    metastability")
     for g in couplings:
-        pairs = upper_triangle(sweep["fc"].sel({"coupling.a": g})).values
-        spread = fcd_values(sweep["fcd"].sel({"coupling.a": g})).std()
-        print(f"{g:6.3f}   {pairs.mean():7.3f}  {float(fc_sc.sel({'coupling.a': g})):6.3f}"
-              f"   {spread:7.3f}   {float(meta.sel({'coupling.a': g})):7.3f}")  # fmt: skip
-    best = couplings[int(np.argmax(fc_sc.values))]
-    print(
-        f"the FC-SC correlation peaks at G = {best} ({float(fc_sc.max()):.2f}): the near-"
-        "critical coupling, where published values lie between 0.2 and 0.6"
-    )
+        at = {"coupling.a": g}
+        spread = [fcd_values(sweep["fcd"].sel(at | {"replicate": r})).std() for r in range(3)]
+        cells = [(mean_fc.sel(at).values), (fc_sc.sel(at).values), np.array(spread),
+                 (meta.sel(at).values)]  # fmt: skip
+        print(f"{g:6.3f}" + "".join(f"   {c.mean():6.3f} +- {c.std():5.3f}" for c in cells))
+    by_coupling = fc_sc.mean("replicate")
+    best = couplings[int(np.argmax(by_coupling.values))]
+    print(f"the FC-SC correlation peaks at G = {best} ({float(by_coupling.max()):.2f}), where the "
+          "regions' activity starts to rise: the near-critical coupling (published for such "
+          "models: roughly 0.2 to 0.6)")  # fmt: skip
 
     fig, ax = plt.subplots(figsize=(5.0, 3.6), layout="constrained")
-    ax.plot(couplings, fc_sc.values, "o-")
+    ax.errorbar(couplings, by_coupling.values, yerr=fc_sc.std("replicate").values, fmt="o-",
+                capsize=3)  # fmt: skip
     ax.set_xlabel("global coupling G (Linear a)")
-    ax.set_ylabel("FC-SC correlation")
+    ax.set_ylabel("FC-SC correlation (3 noise realisations)")
     fig.savefig(out / "resting_state_fc_sc.png", dpi=130)
     fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.2), layout="constrained")
     with np.errstate(divide="ignore"):
         log_weights = np.where(weights > 0, np.log10(weights), np.nan)
     plot_matrix(log_weights, axes[0], title="SC (connectivity_76)", label="log10 weight",
                 labels=list(network.labels), cmap="viridis", vmin=None, vmax=None)  # fmt: skip
-    plot_matrix(sweep["fc"].sel({"coupling.a": best}), axes[1], title=f"BOLD FC, G = {best}")
+    best_fc = sweep["fc"].sel({"coupling.a": best, "replicate": 0})
+    plot_matrix(best_fc, axes[1], title=f"BOLD FC, G = {best}")
     fig.savefig(out / "resting_state_fc.png", dpi=130)
-    left, _ = plot_fcd(sweep["fcd"].sel({"coupling.a": best}), title=f"FCD, G = {best}")
+    best_fcd = sweep["fcd"].sel({"coupling.a": best, "replicate": 0})
+    left, _ = plot_fcd(best_fcd, title=f"FCD, G = {best}")
     left.figure.savefig(out / "resting_state_fcd.png", dpi=130)
     ax = plot_series(result.observations["bold"].data, nodes=[0, 1, 38, 39])
     ax.figure.savefig(out / "resting_state_bold.png", dpi=130)

@@ -55,11 +55,11 @@ def _member_coords(members) -> dict[str, Any]:
     """The coordinates of an exploration's member dims (pandas Indexes: see
     _time_coordinate); a zip exploration's axes are coordinates of its one ``member`` dim."""
     coords: dict[str, Any] = {}
-    for dim, values in members.coords.items():
-        if members.dims == ("member",):
-            coords[dim] = ("member", pd.Index(list(values)))
-        else:
-            coords[dim] = pd.Index(list(values), name=dim)
+    for name, values in members.coords.items():
+        if (name in members.dims and name != "member") or members.dims[0] != "member":
+            coords[name] = pd.Index(list(values), name=name)
+        else:  # the member dim of a zip, and its axes along it
+            coords[name] = ("member", pd.Index(list(values)))
     return coords
 
 

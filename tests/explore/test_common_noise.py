@@ -107,3 +107,33 @@ def test_a_step_size_that_is_no_multiple_of_the_finest_is_refused():
         wiener([0.02, 0.05]).run("numpy")
     assert "noise='independent'" in str(err.value)
     wiener([0.02, 0.05], mode="independent").run("numpy")
+
+
+def test_replicates_repeat_every_member_with_other_noise():
+    exp = ring_experiment(seed=11)
+    exp.explorations["a"].replicates = 3
+    sweep = exp.run("numpy").explorations["a"].data
+    assert sweep.dims[:2] == ("coupling.a", "replicate") and sweep.sizes["replicate"] == 3
+    for a in (0.0, 0.4):  # replicate 0 is the single run's noise
+        member = sweep.sel({"coupling.a": a, "replicate": 0}).transpose(
+            *single(exp, a, "numpy").dims
+        )
+        np.testing.assert_allclose(member.values, single(exp, a, "numpy").values, rtol=1e-12)
+    final = sweep.isel(time=-1)
+    assert not np.allclose(final.sel(replicate=1), final.sel(replicate=2))
+    assert float(final.std("replicate").mean()) > 0.01  # a spread across noise realisations
+    chunked = ring_experiment(seed=11)
+    chunked.explorations["a"].replicates, chunked.explorations["a"].chunk_size = 3, 4
+    np.testing.assert_array_equal(chunked.run("numpy").explorations["a"].data.values, sweep.values)
+
+
+def test_a_zip_exploration_with_replicates_keeps_its_axes_along_member():
+    exp = ring_experiment(seed=2)
+    exp.explorations["a"] = Exploration(
+        space=[ExplorationAxis(parameter="coupling.a", explored_values=[0.0, 0.2]),
+               ExplorationAxis(parameter="tau", explored_values=[1.0, 3.0])],
+        mode="zip", replicates=2,
+    )  # fmt: skip
+    sweep = exp.run("numpy").explorations["a"].data
+    assert sweep.dims[:2] == ("member", "replicate")
+    assert sweep["tau"].dims == ("member",) and sweep["tau"].values.tolist() == [1.0, 3.0]

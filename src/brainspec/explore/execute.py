@@ -154,6 +154,7 @@ def _run_batch(
         batch=len(index),
     )
     plan.member_seeds = np.asarray(index)
+    plan.replicates = members.replicates(index)
     plan.common_noise = exploration.noise == "common"
     plan.noise_substeps = noise_substeps
     if plan.sigma is not None:

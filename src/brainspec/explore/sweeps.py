@@ -2,7 +2,8 @@
 
 A ``product`` exploration has one dimension per axis, named after what the axis varies (``m``,
 ``k``, ``x``...); a ``zip`` exploration has one ``member`` dimension with the axes as coordinates.
-Members are numbered in C order over the dimensions.
+``replicates`` above 1 adds a last ``replicate`` dimension: the same values again with other
+noise (see ``Exploration.replicates``). Members are numbered in C order over the dimensions.
 
 Examples
 --------
@@ -32,7 +33,7 @@ from brainspec.symbolic.modes import element, per_mode
 __all__ = ["RESERVED_DIMS", "Members", "members_of"]
 
 #: dimension names a sweep axis may not take
-RESERVED_DIMS = frozenset({"time", "variable", "node", "mode", "member", "reduction"})
+RESERVED_DIMS = frozenset({"time", "variable", "node", "mode", "member", "reduction", "replicate"})
 
 #: bytes per value of an axis: the list of its values, their array and their coordinate tuple
 AXIS_VALUE_BYTES = 80
@@ -64,6 +65,12 @@ class Members:
     def size(self) -> int:
         """The number of members."""
         return int(np.prod(self.shape))
+
+    def replicates(self, index) -> np.ndarray:
+        """The replicate (0, 1, ...) of the members at ``index``: 0 without replicates."""
+        if "replicate" not in self.values:
+            return np.zeros(len(np.arange(self.size)[index]), dtype=np.int64)
+        return self.values["replicate"][index].astype(np.int64)
 
     def step_sizes(self, index) -> np.ndarray | None:
         """The integration step of the members at ``index``, or None when no axis sweeps it."""
@@ -185,8 +192,25 @@ def members_of(experiment, exploration) -> Members:
         values = dict(zip(targets, axis_values, strict=True))
         coords = {"member": tuple(range(lengths.pop()))}
         coords.update({t: tuple(v) for t, v in values.items()})
-        return Members(("member",), (len(axis_values[0]),), values, kinds, coords)
+        zipped = Members(("member",), (len(axis_values[0]),), values, kinds, coords)
+        return _replicated(zipped, exploration.replicates)
     grids = np.meshgrid(*axis_values, indexing="ij")
     values = {t: g.ravel() for t, g in zip(targets, grids, strict=True)}
     coords = {t: tuple(v) for t, v in zip(targets, axis_values, strict=True)}
-    return Members(tuple(targets), tuple(len(v) for v in axis_values), values, kinds, coords)
+    members = Members(tuple(targets), tuple(len(v) for v in axis_values), values, kinds, coords)
+    return _replicated(members, exploration.replicates)
+
+
+def _replicated(members: Members, replicates: int) -> Members:
+    """``members`` with a last ``replicate`` dimension of ``replicates`` (none for 1)."""
+    if replicates == 1:
+        return members
+    values = {t: np.repeat(v, replicates) for t, v in members.values.items()}
+    values["replicate"] = np.tile(np.arange(replicates, dtype=float), members.size)
+    coords = {**members.coords, "replicate": tuple(range(replicates))}
+    if members.dims == ("member",):  # a zip's axes stay coordinates of its member dim
+        coords = {"member": members.coords["member"], "replicate": coords["replicate"]}
+        coords |= {t: members.coords[t] for t in members.values}
+    kinds = {**members.kinds, "replicate": "replicate"}
+    return Members((*members.dims, "replicate"), (*members.shape, replicates), values, kinds,
+                   coords)  # fmt: skip

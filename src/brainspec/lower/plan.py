@@ -95,6 +95,7 @@ class RunPlan:
     sigma: np.ndarray | None = None
     seed: int | None = None
     member_seeds: np.ndarray | None = None
+    replicates: np.ndarray | None = None
     common_noise: bool = False
     noise_substeps: int = 1
     time_scale: str = "ms"
@@ -128,8 +129,9 @@ class RunPlan:
         if self.member_seeds is None:
             return np.random.default_rng(self.seed)
         return MemberStreams(
-            self.seed, self.member_seeds, common=self.common_noise, substeps=self.noise_substeps
-        )
+            self.seed, self.member_seeds, common=self.common_noise, substeps=self.noise_substeps,
+            replicates=self.replicates,
+        )  # fmt: skip
 
     def trace_shape(self) -> tuple[int, ...]:
         """``(n_records, n_states, n_nodes, n_batch)``."""
@@ -166,11 +168,21 @@ class MemberStreams:
     True
     """
 
-    def __init__(self, seed: int | None, members, *, common: bool = False, substeps: int = 1):
+    def __init__(
+        self, seed: int | None, members, *, common: bool = False, substeps: int = 1,
+        replicates=None,
+    ):  # fmt: skip
         self.common = common
         self.substeps = int(substeps)
-        if common:
-            self.generators = [np.random.default_rng(seed)]
+        if common:  # one stream per replicate: 0 is the single run's, r the (seed, r) stream
+            replicates = (
+                np.zeros(len(members), dtype=np.int64) if replicates is None else replicates
+            )
+            self.replicates = np.asarray(replicates, dtype=np.int64)
+            self.generators = {
+                int(r): np.random.default_rng(seed if r == 0 else [int(seed or 0), int(r)])
+                for r in dict.fromkeys(self.replicates.tolist())
+            }
         else:
             self.generators = [np.random.default_rng([int(seed or 0), int(m)]) for m in members]
 
@@ -182,9 +194,10 @@ class MemberStreams:
                 out[..., b] = gen.standard_normal(shape[:-1])
             return out
         k = self.substeps
-        draws = self.generators[0].standard_normal((shape[0], k, *shape[1:-1]))
-        shared = draws[:, 0] if k == 1 else draws.sum(axis=1) / np.sqrt(k)
-        out[...] = shared[..., None]
+        for r, gen in self.generators.items():
+            draws = gen.standard_normal((shape[0], k, *shape[1:-1]))
+            shared = draws[:, 0] if k == 1 else draws.sum(axis=1) / np.sqrt(k)
+            out[..., self.replicates == r] = shared[..., None]
         return out
 
 

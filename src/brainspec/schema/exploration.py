@@ -98,6 +98,13 @@ class Exploration(SpecModel):
     each step size must be a whole multiple of the smallest; members at the smallest step equal
     the single run at that step.
 
+    ``replicates`` above 1 runs every member that many times with other noise, along a last
+    ``replicate`` dimension, so that a measure's spread across noise realisations comes with
+    it (``result.observations["fc"].std("replicate")``). Replicate 0 draws the single run's
+    noise; replicate ``r`` draws from the stream seeded by ``(seed, r)``, shared by every
+    member of that replicate with common noise (their own ``(seed, member)`` streams with
+    independent noise).
+
     Examples
     --------
     >>> e = Exploration(name="mass_sweep",
@@ -118,6 +125,7 @@ class Exploration(SpecModel):
     subsample: Annotated[int, Field(ge=1)] = 1
     chunk_size: Annotated[int, Field(ge=1)] | None = None
     noise: Literal["common", "independent"] = "common"
+    replicates: Annotated[int, Field(ge=1)] = 1
 
     @field_validator("keep")
     @classmethod
