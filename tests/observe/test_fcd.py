@@ -61,6 +61,8 @@ def test_welch_finds_the_frequency_of_a_sine_in_noise():
     psd = spectrum(data, segment=2000.0)
     assert psd["frequency"].attrs["units"] == "Hz" and psd["frequency"].values[1] == 0.5
     np.testing.assert_allclose(psd.coords["peak_frequency"].values, [6.0, 11.0, 40.0])
+    np.testing.assert_allclose(psd.coords["global_power"].values, psd.values.mean(axis=1))
+    assert float(psd.coords["global_peak_frequency"]) in (6.0, 11.0, 40.0)
     total = np.trapezoid(psd.values, psd["frequency"].values, axis=0)
     np.testing.assert_allclose(total, x.var(axis=0), rtol=0.05)  # Parseval: the variance
 

@@ -139,7 +139,8 @@ def spectrum(
     ``frequency`` in Hz, segments of ``segment`` time units (default: a quarter of the series,
     so that about seven half-overlapping segments are averaged), Hann windows, the mean of each
     segment removed. The coordinate ``peak_frequency`` (one per series) is the frequency of
-    the largest power above 0 Hz.
+    the largest power above 0 Hz; ``global_power`` is the spectrum averaged over the nodes
+    and ``global_peak_frequency`` its peak.
     """
     from scipy.signal import welch
 
@@ -164,4 +165,11 @@ def spectrum(
     coords["frequency"] = xr.IndexVariable("frequency", freqs, attrs={"units": "Hz"})
     coords["peak_frequency"] = (other, peak, {"units": "Hz"})
     attrs = {"segment": float(width * period), "window": "hann"}
-    return xr.DataArray(power, dims=["frequency", *other], coords=coords, attrs=attrs)
+    out = xr.DataArray(power, dims=["frequency", *other], coords=coords, attrs=attrs)
+    if freqs.size > 1:  # the spectrum averaged over the nodes and its peak
+        mean = out.mean("node")
+        out.coords["global_power"] = mean
+        out.coords["global_peak_frequency"] = mean.isel(frequency=slice(1, None)).idxmax(
+            "frequency"
+        )
+    return out
