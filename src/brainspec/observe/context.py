@@ -30,7 +30,7 @@ import xarray as xr
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.symbolic.modes import element
 
-__all__ = ["TIME_IN_SECONDS", "ObservationContext"]
+__all__ = ["TIME_IN_SECONDS", "ObservationContext", "computed_once"]
 
 #: seconds per unit of the run's time scale
 TIME_IN_SECONDS = {"ms": 1e-3, "s": 1.0}
@@ -131,3 +131,9 @@ class ObservationContext:
             "node": self.labels,
         }
         return xr.DataArray(values, dims=dims, coords=coords, attrs=attrs, name=name)
+
+
+def computed_once(stream, context):
+    """A kind's stream fed the whole trace at once: what ``compute`` of a streamed kind is."""
+    stream.feed(context)
+    return stream.result()

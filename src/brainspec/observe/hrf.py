@@ -32,6 +32,7 @@ import math
 import numpy as np
 
 from brainspec.errors import SpecError
+from brainspec.observe.context import TIME_IN_SECONDS, computed_once
 
 __all__ = ["INTERIM_MS", "KERNELS", "HRFBold", "hrf"]
 
@@ -103,9 +104,7 @@ class HRFBold:
         self.name = name
 
     def compute(self, context, name, observation, source=None):
-        stream = self.stream(context, name, observation)
-        stream.feed(context)
-        return stream.result()
+        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         return _Convolved(self.name, context, name, observation)
@@ -115,7 +114,6 @@ class _Convolved:
     """The kernel BOLD of a run, piece by piece."""
 
     def __init__(self, kind, context, name, observation):
-        from brainspec.observe.context import TIME_IN_SECONDS
         from brainspec.observe.derived import parameters
         from brainspec.observe.expressions import expression_function
         from brainspec.symbolic.modes import element

@@ -51,7 +51,7 @@ import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.bold import Hemodynamics
-from brainspec.observe.context import TIME_IN_SECONDS
+from brainspec.observe.context import TIME_IN_SECONDS, computed_once
 from brainspec.observe.derived import FCD, FunctionalConnectivity, Preprocessed, Spectrum, named
 from brainspec.observe.expressions import expression_function
 from brainspec.observe.hrf import KERNELS as HRF_KERNELS
@@ -89,7 +89,7 @@ class Monitor:
         self._sample = sample
 
     def compute(self, context, name, observation, source=None):
-        return _once(self.stream(context, name, observation), context)
+        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         variables = observation.variables or context.interest
@@ -164,7 +164,7 @@ class Bold:
         self.constants = constants
 
     def compute(self, context, name, observation, source=None):
-        return _once(self.stream(context, name, observation), context)
+        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         return _Hemodynamic(context, name, observation, self.constants)
@@ -255,12 +255,6 @@ def default_warmup(params) -> float:
     """
     slowest = max(float(np.max(params[k])) for k in ("tau_s", "tau_f", "tau_o"))
     return 1e3 * max(20.0, 8.0 * slowest)
-
-
-def _once(stream, context):
-    """A stream fed the whole trace at once: what ``compute`` of a streamed kind is."""
-    stream.feed(context)
-    return stream.result()
 
 
 def _every_row(values, times, period, dt):

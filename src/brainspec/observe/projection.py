@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
+from brainspec.observe.context import computed_once
 
 __all__ = [
     "CONTACTS",
@@ -239,9 +240,7 @@ class SensorProjection:
         self.name = name
 
     def compute(self, context, name, observation, source=None):
-        stream = self.stream(context, name, observation)
-        stream.feed(context)
-        return stream.result()
+        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         return _Projected(self.name, context, name, observation)
