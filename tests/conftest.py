@@ -3,10 +3,20 @@
 from __future__ import annotations
 
 import importlib
+import os
 
 import pytest
+from hypothesis import settings
 
 from brainspec import Dynamics
+
+# The same examples on every run: a clean clone (CI) has no example database, so random draws
+# differ per run, and one draw in many of test_random_expressions_round_trip once made sympy
+# take 22 GB (the worker was killed for memory). Property tests explore with
+# HYPOTHESIS_PROFILE=explore.
+settings.register_profile("deterministic", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "deterministic"))
 
 #: the backends that compile the generated kernel into loops over members
 COMPILED = ("numba", "llvm")
