@@ -208,3 +208,32 @@ def test_random_expressions_round_trip(text):
     back = parse_expression(printed, known=KNOWN, functions=USER)
     assert back == expr, (text, printed)
     assert to_text(back) == printed  # idempotent
+
+
+@pytest.mark.parametrize(
+    ("name", "latex"),
+    [
+        ("local_coupling", "local_{coupling}"),  # not \mathcal{lo}_{coupling}
+        ("vocal", "vocal"),
+        ("tau_bar", r"\tau_{bar}"),
+        ("what", "what"),
+        ("xdot", "xdot"),
+        ("Gamma_E", r"\Gamma_{E}"),
+        ("alpha1", r"\alpha_{1}"),
+        ("lambda_", r"\lambda"),
+    ],
+)
+def test_latex_names_keep_their_letters(name, latex):
+    import sympy
+
+    from brainspec.symbolic.printing import to_latex
+
+    assert to_latex(sympy.Symbol(name)) == latex
+
+
+def test_no_database_model_renders_an_accent_it_does_not_mean():
+    from brainspec import Dynamics
+
+    for name in Dynamics.list_db():
+        text = Dynamics.from_db(name).render("latex")
+        assert "\\mathcal" not in text and "\\mathscr" not in text, name

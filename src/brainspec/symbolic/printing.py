@@ -23,7 +23,13 @@ import math
 import sympy
 from sympy.core.function import AppliedUndef
 from sympy.logic.boolalg import BooleanFalse, BooleanTrue
-from sympy.printing.latex import LatexPrinter
+from sympy.printing.conventions import split_super_sub
+from sympy.printing.latex import (
+    LatexPrinter,
+    greek_letters_set,
+    other_symbols,
+    tex_greek_dictionary,
+)
 from sympy.printing.str import StrPrinter
 
 from brainspec.symbolic.parse import FUNCTIONS, MAX_INT_DIGITS
@@ -116,6 +122,16 @@ def to_latex(expr: sympy.Basic) -> str:
     '\\lambda \\operatorname{sigmoid}\\left(v\\right)'
     """
     return _LatexPrinter({"order": "none"}).doprint(expr)
+
+
+def _word(word: str) -> str:
+    """A part of a name in LaTeX: a Greek letter's command (``tau`` -> ``\\tau``, ``Gamma`` ->
+    ``\\Gamma``), else the word as written."""
+    if word in tex_greek_dictionary:
+        return tex_greek_dictionary[word]
+    if word.lower() in greek_letters_set or word in other_symbols:
+        return "\\" + word
+    return word
 
 
 def _check_printable(expr: sympy.Basic) -> None:
@@ -220,7 +236,16 @@ class _TextPrinter(StrPrinter):
 
 
 class _LatexPrinter(LatexPrinter):
-    """sympy's LatexPrinter with model functions as ``\\operatorname``."""
+    """sympy's LatexPrinter with model functions as ``\\operatorname``, and names split into
+    base, superscripts and subscripts with Greek letters translated but no accent modifiers
+    (sympy reads a name ending in ``cal``, ``hat``, ``bar``, ``dot`` ... as an accent:
+    ``local_coupling`` would print as ``\\mathcal{lo}_{coupling}``)."""
+
+    def _split_super_sub(self, name: str):
+        if name is None or "{" in name:
+            return name, [], []
+        base, supers, subs = split_super_sub(name)
+        return _word(base), [_word(w) for w in supers], [_word(w) for w in subs]
 
     def _print_Function(self, expr, exp=None):
         if isinstance(expr, AppliedUndef):
