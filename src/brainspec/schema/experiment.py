@@ -41,10 +41,19 @@ class Noise(SpecModel):
     (default: every state variable) names the noisy variables; ``expression`` is ``g(X)`` for
     multiplicative noise, scaled by ``intensity``. A ``seed`` makes a run reproducible.
 
+    ``nsig`` is TVB's way of giving it (``noise.Additive(nsig=D)``): the diffusion coefficient
+    ``D``, with ``g = sqrt(2 D)`` (The Virtual Brain's ``Additive.gfun``), so a TVB script's
+    ``nsig`` carries over as it is; ``intensity`` then holds ``sqrt(2 nsig)`` (both are kept,
+    and must agree when both are given).
+
     Examples
     --------
     >>> Noise(intensity=0.1, seed=42).targets is None
     True
+    >>> Noise(nsig=0.005).intensity
+    0.1
+    >>> Noise(nsig={"y4": 2e-6}).intensity
+    {'y4': 0.002}
     """
 
     intensity: (
@@ -52,9 +61,49 @@ class Noise(SpecModel):
         | list[NonNegativeFloat]
         | dict[str, NonNegativeFloat | list[NonNegativeFloat]]
     ) = 0.0
+    nsig: (
+        NonNegativeFloat
+        | list[NonNegativeFloat]
+        | dict[str, NonNegativeFloat | list[NonNegativeFloat]]
+        | None
+    ) = None
     targets: list[str] | None = None
     expression: str | None = None
     seed: int | None = None
+
+    @model_validator(mode="after")
+    def _from_nsig(self) -> Noise:
+        if self.nsig is None:
+            return self
+        intensity = _sqrt_2(self.nsig)
+        given = "intensity" in self.model_fields_set and self.intensity != 0.0
+        if given and not _agree(self.intensity, intensity):
+            raise SpecError(
+                f"noise: intensity {self.intensity} and nsig {self.nsig} disagree "
+                "(intensity must be sqrt(2 nsig))",
+                hint="give one of them: nsig as in TVB, or intensity (sigma)",
+            )
+        object.__setattr__(self, "intensity", intensity)  # no re-validation loop
+        return self
+
+
+def _sqrt_2(nsig):
+    """``sqrt(2 nsig)`` of a number, a list or a ``state -> value`` dict."""
+    if isinstance(nsig, dict):
+        return {k: _sqrt_2(v) for k, v in nsig.items()}
+    if isinstance(nsig, list):
+        return [_sqrt_2(v) for v in nsig]
+    return (2.0 * nsig) ** 0.5
+
+
+def _agree(a, b) -> bool:
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_agree(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_agree(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, int | float) and isinstance(b, int | float):
+        return abs(a - b) <= 1e-9 * max(abs(a), abs(b), 1e-300)
+    return False
 
 
 class IntermediateExpression(SpecModel):
