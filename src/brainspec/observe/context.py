@@ -30,7 +30,7 @@ import xarray as xr
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.symbolic.modes import element
 
-__all__ = ["TIME_IN_SECONDS", "ObservationContext", "computed_once"]
+__all__ = ["TIME_IN_SECONDS", "ObservationContext", "Streamed", "computed_once"]
 
 #: seconds per unit of the run's time scale
 TIME_IN_SECONDS = {"ms": 1e-3, "s": 1.0}
@@ -119,6 +119,19 @@ class ObservationContext:
         expanded, index = self.indices(name, variables)
         return expanded, self.trace[:, index]
 
+    def drive(self, observation, where: str):
+        """``(text, function)``: the signal an observation of regions reads, its
+        ``expression`` or the first variable of interest (summed over the modes of a model with
+        modes: one value per node), compiled once (see
+        :func:`~brainspec.observe.expressions.expression_function`)."""
+        from brainspec.observe.expressions import expression_function
+
+        text = observation.expression or self.interest[0]
+        d = self.dynamics
+        if d is not None and d.number_of_modes > 1 and not observation.expression:
+            text = f"mode_sum({element(self.interest[0])[0]})"
+        return text, expression_function(text, self.states, where=where, dynamics=d)
+
     def label(self, name, values, dims, times, attrs) -> xr.DataArray:
         """Wrap ``(time, [variable,] node, batch)`` values, dropping a batch of one unless
         ``keep_batch``."""
@@ -137,3 +150,14 @@ def computed_once(stream, context):
     """A kind's stream fed the whole trace at once: what ``compute`` of a streamed kind is."""
     stream.feed(context)
     return stream.result()
+
+
+class Streamed:
+    """The base of kinds read from the states piece by piece: ``compute`` is the ``stream``
+    (which a subclass defines) fed the whole trace at once."""
+
+    derived = False
+    needs_period = True
+
+    def compute(self, context, name, observation, source=None):
+        return computed_once(self.stream(context, name, observation), context)

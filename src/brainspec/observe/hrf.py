@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from brainspec.errors import SpecError
-from brainspec.observe.context import TIME_IN_SECONDS, computed_once
+from brainspec.observe.context import TIME_IN_SECONDS, Streamed
 
 __all__ = ["INTERIM_MS", "KERNELS", "HRFBold", "hrf"]
 
@@ -92,19 +92,13 @@ def hrf(kind: str, length_ms: float = 20_000.0, **params) -> np.ndarray:
     return function(times, **(defaults | params))
 
 
-class HRFBold:
+class HRFBold(Streamed):
     """A kernel BOLD kind (see the module docstring): dims ``(time, node)``, sampled every
     ``period`` (a whole number of 4-ms averages); ``parameters``: the kernel's (see
     :data:`KERNELS`) and ``hrf_length`` (ms, default 20 000)."""
 
-    needs_period = True
-    derived = False
-
     def __init__(self, name: str):
         self.name = name
-
-    def compute(self, context, name, observation, source=None):
-        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         return _Convolved(self.name, context, name, observation)
@@ -115,8 +109,6 @@ class _Convolved:
 
     def __init__(self, kind, context, name, observation):
         from brainspec.observe.derived import parameters
-        from brainspec.observe.expressions import expression_function
-        from brainspec.symbolic.modes import element
 
         self.kind, self.context, self.name = kind, context, name
         where = f"observation '{name}'"
@@ -143,12 +135,7 @@ class _Convolved:
         # the window of the last S averages, oldest first: TVB's ring weights the newest by
         # the kernel's last value and the one before it by its first
         self.weights = np.concatenate([kernel[-2::-1], kernel[-1:]])
-        text = observation.expression or context.interest[0]
-        d = context.dynamics
-        if d is not None and d.number_of_modes > 1 and not observation.expression:
-            text = f"mode_sum({element(context.interest[0])[0]})"
-        self.text = text
-        self.drive = expression_function(text, context.states, where=where, dynamics=d)
+        self.text, self.drive = context.drive(observation, where)
         self.to_ms = to_ms
         self.history = None  # the last S averages, oldest first (zeros before the run)
         self.waiting = None  # the drive's rows after the last whole 4-ms group
@@ -168,10 +155,9 @@ class _Convolved:
         self.waiting = rows[n * self.istep :]
         window = np.concatenate([self.history, averages])
         size = len(self.weights)
-        for k in range(n):  # the samples whose last average is in this piece
-            m = self.count + k + 1
-            if m % self.every:
-                continue
+        counts = self.count + 1 + np.arange(n)  # the number of each average of this piece
+        for k in np.flatnonzero(counts % self.every == 0):  # the samples it completes
+            m = int(counts[k])
             recent = window[k + 1 : k + 1 + size]
             value = np.tensordot(self.weights, recent, axes=(0, 0))
             if self.kind == "bold_volterra":

@@ -51,14 +51,18 @@ import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.bold import Hemodynamics
-from brainspec.observe.context import TIME_IN_SECONDS, computed_once
+from brainspec.observe.context import TIME_IN_SECONDS, Streamed
 from brainspec.observe.derived import FCD, FunctionalConnectivity, Preprocessed, Spectrum, named
-from brainspec.observe.expressions import expression_function
 from brainspec.observe.hrf import KERNELS as HRF_KERNELS
 from brainspec.observe.hrf import HRFBold
-from brainspec.observe.monitors import period_steps, raw, subsample, temporal_average
+from brainspec.observe.monitors import (
+    complete_windows,
+    period_steps,
+    raw,
+    subsample,
+    temporal_average,
+)
 from brainspec.observe.projection import SensorProjection
-from brainspec.symbolic.modes import element
 
 __all__ = [
     "KINDS",
@@ -71,7 +75,7 @@ __all__ = [
 ]
 
 
-class Monitor:
+class Monitor(Streamed):
     """A sampling of chosen state variables: ``raw``, ``subsample`` or ``temporal_average``.
 
     ``sample(values, times, period, dt)`` returns the sampled times and values; dims
@@ -80,16 +84,11 @@ class Monitor:
     ``period``, so a piece's rows after its last whole window wait for the next piece.
     """
 
-    derived = False
-
     def __init__(self, name: str, sample, needs_period: bool, windowed: bool = False):
         self.name = name
         self.needs_period = needs_period
         self.windowed = windowed
         self._sample = sample
-
-    def compute(self, context, name, observation, source=None):
-        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         variables = observation.variables or context.interest
@@ -110,13 +109,9 @@ class _Sampling:
     def feed(self, context) -> None:
         values, times = context.trace[:, self.index], context.times
         if self.monitor.windowed:
-            if self.waiting is not None:
-                times = np.concatenate([self.waiting[0], times])
-                values = np.concatenate([self.waiting[1], values])
-            ends = np.flatnonzero(np.rint(times / context.dt).astype(np.int64) % self.steps == 0)
-            cut = int(ends[-1]) + 1 if ends.size else 0
-            self.waiting = (times[cut:], values[cut:])
-            times, values = times[:cut], values[:cut]
+            times, values, self.waiting = complete_windows(
+                times, values, context.dt, self.steps, self.waiting
+            )
         t, v = self.monitor._sample(values, times, self.period, context.dt)
         self.times.append(t)
         self.values.append(v)
@@ -135,7 +130,7 @@ class _Sampling:
         return array.assign_coords(variable=list(variables))
 
 
-class Bold:
+class Bold(Streamed):
     """The Balloon-Windkessel BOLD signal sampled every ``period`` (the TR), dims
     ``(time, node)``; driven by ``expression`` of the states (default: the first variable of
     interest, summed over modes), parameters from ``parameters`` (see
@@ -156,15 +151,9 @@ class Bold:
     drive below ``-1/tau_f`` (-0.41) has no steady state and makes the hemodynamics diverge.
     """
 
-    needs_period = True
-    derived = False
-
     def __init__(self, name: str = "bold", constants: str = "friston"):
         self.name = name
         self.constants = constants
-
-    def compute(self, context, name, observation, source=None):
-        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         return _Hemodynamic(context, name, observation, self.constants)
@@ -176,12 +165,7 @@ class _Hemodynamic:
 
     def __init__(self, context, name, observation, constants="friston"):
         self.context, self.name, self.where = context, name, f"observation '{name}'"
-        text = observation.expression or context.interest[0]
-        d = context.dynamics
-        if d is not None and d.number_of_modes > 1 and not observation.expression:
-            text = f"mode_sum({element(context.interest[0])[0]})"  # one drive per node
-        self.text = text
-        self.drive = expression_function(text, context.states, where=self.where, dynamics=d)
+        self.text, self.drive = context.drive(observation, self.where)
         self.params = {key: _values(p) for key, p in observation.parameters.items()}
         self.constants = constants
         warmup = self.params.pop("warmup", None)

@@ -36,7 +36,14 @@ import numpy as np
 
 from brainspec.errors import SpecError
 
-__all__ = ["period_steps", "raw", "sample_rows", "subsample", "temporal_average"]
+__all__ = [
+    "complete_windows",
+    "period_steps",
+    "raw",
+    "sample_rows",
+    "subsample",
+    "temporal_average",
+]
 
 
 def period_steps(period: float, dt: float, what: str = "period") -> int:
@@ -130,6 +137,25 @@ def subsample(
     trace, times = _check(trace, times)
     rows = sample_rows(times, period, dt)
     return times[rows], trace[rows]
+
+
+def complete_windows(times, values, dt: float, steps: int, waiting=None):
+    """``(times, values, waiting)``: the rows of ``waiting`` (the rows left from the previous
+    piece) and this piece up to the end of the last whole window of ``steps`` steps (windows end
+    at multiples of ``steps * dt``), and the rows after it, which wait for the next piece.
+
+    Examples
+    --------
+    >>> t, v, rest = complete_windows(np.arange(1.0, 6.0), np.arange(5.0), 1.0, 2)
+    >>> t.tolist(), rest[0].tolist()
+    ([1.0, 2.0, 3.0, 4.0], [5.0])
+    """
+    if waiting is not None:
+        times = np.concatenate([waiting[0], times])
+        values = np.concatenate([waiting[1], values])
+    ends = np.flatnonzero(_steps(times, dt) % steps == 0)
+    cut = int(ends[-1]) + 1 if ends.size else 0
+    return times[:cut], values[:cut], (times[cut:], values[cut:])
 
 
 def temporal_average(

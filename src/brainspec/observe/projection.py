@@ -39,7 +39,8 @@ from pathlib import Path
 import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.observe.context import computed_once
+from brainspec.observe.context import Streamed
+from brainspec.observe.monitors import complete_windows, period_steps, temporal_average
 
 __all__ = [
     "CONTACTS",
@@ -224,7 +225,7 @@ def region_lead_field(lead_field: str, n_regions: int) -> LeadField:
     return _own(lead_field, n_regions)
 
 
-class SensorProjection:
+class SensorProjection(Streamed):
     """An EEG, MEG or SEEG observation (kinds ``eeg``, ``meg``, ``seeg``): the drive of each
     region (``expression``, default the first variable of interest, summed over modes) seen
     through a region lead field (``lead_field``, default :data:`DEFAULTS`), averaged over each
@@ -233,14 +234,8 @@ class SensorProjection:
     an average reference), ``noise`` (the standard deviation of white observation noise, in
     the sensors' unit) and ``seed`` (its seed)."""
 
-    needs_period = True
-    derived = False
-
     def __init__(self, name: str):
         self.name = name
-
-    def compute(self, context, name, observation, source=None):
-        return computed_once(self.stream(context, name, observation), context)
 
     def stream(self, context, name, observation):
         return _Projected(self.name, context, name, observation)
@@ -251,21 +246,13 @@ class _Projected:
 
     def __init__(self, kind: str, context, name, observation):
         from brainspec.observe.derived import named, parameters
-        from brainspec.observe.expressions import expression_function
-        from brainspec.observe.monitors import period_steps
-        from brainspec.symbolic.modes import element
 
         self.kind, self.context, self.name = kind, context, name
         where = f"observation '{name}'"
         source = observation.lead_field or DEFAULTS[kind]
         with named(where):
             self.lead = region_lead_field(source, len(context.labels))
-        text = observation.expression or context.interest[0]
-        d = context.dynamics
-        if d is not None and d.number_of_modes > 1 and not observation.expression:
-            text = f"mode_sum({element(context.interest[0])[0]})"
-        self.text = text
-        self.drive = expression_function(text, context.states, where=where, dynamics=d)
+        self.text, self.drive = context.drive(observation, where)
         known = {"reference": 0.0, "noise": 0.0, "seed": 0.0}
         self.options = parameters(name, observation, known, f"an {kind.upper()} observation")
         self.period = float(observation.period)
@@ -279,18 +266,12 @@ class _Projected:
             return
         z = self.drive(context.trace)  # (time, node, batch)
         rows = np.einsum("sn,tnb->tsb", self.lead.gain, z)
-        times = context.times
-        if self.waiting is not None:
-            times = np.concatenate([self.waiting[0], times])
-            rows = np.concatenate([self.waiting[1], rows])
-        steps = np.rint(times / context.dt).astype(np.int64)
-        first = int((-(steps[0] - 1)) % self.steps)  # the first row that opens a window
-        n = (len(times) - first) // self.steps
-        body = rows[first : first + n * self.steps]
-        self.sums.append(body.reshape(n, self.steps, *rows.shape[1:]).mean(axis=1))
-        ends = times[first + self.steps - 1 : first + n * self.steps : self.steps]
-        self.times.append(ends - 0.5 * self.steps * context.dt)
-        self.waiting = (times[first + n * self.steps :], rows[first + n * self.steps :])
+        times, rows, self.waiting = complete_windows(
+            context.times, rows, context.dt, self.steps, self.waiting
+        )
+        stamps, means = temporal_average(rows, times, self.period, context.dt)
+        self.times.append(stamps)
+        self.sums.append(means)
 
     def result(self):
         import xarray as xr
