@@ -224,7 +224,15 @@ def main(out: Path) -> None:
 
     diagram = run_continuation(jr_experiment, "mu")
     for point in diagram.special_points:
-        print(f"{point.kind:>14} at mu = {point.parameters['mu']:.6f}")
+        line = f"{point.kind:>14} at mu = {point.parameters['mu']:.6f}"
+        if point.lyapunov is not None:  # the first Lyapunov coefficient of a Hopf point
+            line += f" ({point.criticality}, l1 = {point.lyapunov:.3g})"
+        print(line)
+    for family in diagram.cycles:
+        print(
+            f"  a family of cycles from mu = {float(family['mu'][0]):.4f} to "
+            f"{float(family['mu'][-1]):.4f}, ending in: {family.attrs['end_labels']}"
+        )
     fig = diagram.plot("y0")
     fig.savefig(out / "jansen_rit_bifurcation.png", dpi=120)
 

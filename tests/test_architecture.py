@@ -30,7 +30,9 @@ ORDER = [
     "backends",  # numpy, numba, llvm, jax
     "engine",  # one integration: plan, backend, trace
     "observe", "render", "explore", "analysis",  # what is computed from runs and models
+    "datasets",  # empirical data (SC, BOLD, FC) to compare runs with
     "archive",  # whole results in files (NetCDF groups, Zarr) and back
+    "interop",  # other simulators' objects (TVB's) in and out
     "runner",  # a whole experiment
     "plot",  # figures
     "api",  # the facade
@@ -81,12 +83,13 @@ def test_the_specification_and_result_classes_act_through_the_facade():
     from brainspec.schema.base import BEHAVIOUR
 
     methods = {
-        "Dynamics": ["parsed", "scalar_form", "check_units", "render", "jacobian", "fixed_points",
+        "Dynamics": ["parsed", "scalar_form", "check_units", "check_run_units", "render", "jacobian", "fixed_points",
                      "nullclines", "vector_field", "plot", "list_db", "from_db", "db_overview",
-                     "from_yaml"],
-        "SimulationExperiment": ["run", "render", "from_yaml"],
-        "Network": ["from_matrices", "list_db", "from_db"],
-        "Coupling": ["list_db", "from_db"],
+                     "from_yaml", "from_tvb", "to_tvb"],
+        "SimulationExperiment": ["run", "render", "from_yaml", "from_tvb", "to_tvb", "time_unit"],
+        "Network": ["from_matrices", "list_db", "from_db", "from_tvb", "to_tvb"],
+        "Coupling": ["list_db", "from_db", "from_tvb", "to_tvb", "from_yaml"],
+        "Continuation": ["from_yaml"],
         "Observation": ["kind"],
         "IntegrationResult": ["plot"],
         "ExplorationResult": ["plot"],

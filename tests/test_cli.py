@@ -30,15 +30,20 @@ def test_validate_reports_errors(tmp_path, capsys):
     assert "unknown name 'mass'" in err and "did you mean 'm'" in err
 
 
-def test_unit_problems_with_strict_flag(tmp_path, capsys):
+def test_unit_problems_fail_validation_unless_told_otherwise(tmp_path, capsys):
     path = tmp_path / "units.yaml"
     path.write_text(
-        "name: U\nstate_variables:\n  x: {unit: m, equation: {rhs: -k*x}}\n"
-        "parameters:\n  k: {value: 1.0, unit: kg}\n"
+        "name: U\nstate_variables:\n  x: {unit: mV, equation: {rhs: -x}}\n"
+        "parameters:\n  tau: {value: 10.0, unit: ms}\ntime_unit: ms\n"
     )
-    assert main(["validate", str(path)]) == 0
+    assert main(["validate", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "U: unit problems" in out
+    assert "rhs of x is in mV but dx/dt is in mV/ms (is a division by tau missing?)" in out
+    assert main(["validate", str(path), "--units", "warn"]) == 0
     assert "unit problem" in capsys.readouterr().out
-    assert main(["validate", str(path), "--strict-units"]) == 1
+    assert main(["validate", str(path), "--units", "off"]) == 0
+    assert "unit problem" not in capsys.readouterr().out
 
 
 def test_console_script_is_installed(tmp_path, spring):

@@ -14,8 +14,8 @@ works whichever part of brainspec was imported first.
 Examples
 --------
 >>> from brainspec.schema.base import BEHAVIOUR
->>> sorted(name for name in BEHAVIOUR if name.startswith("SimulationExperiment."))
-['SimulationExperiment.from_yaml', 'SimulationExperiment.render', 'SimulationExperiment.run']
+>>> {"SimulationExperiment.run", "SimulationExperiment.render", "SimulationExperiment.from_tvb"} <= set(BEHAVIOUR)
+True
 """
 
 from __future__ import annotations
@@ -52,9 +52,23 @@ def _scalar_form(dynamics):
 
 @_provides("Dynamics.check_units")
 def _check_units(dynamics):
-    from brainspec.symbolic.model import check_units
+    from brainspec.symbolic.scale import unit_report
 
-    return check_units(dynamics)
+    return unit_report(dynamics)
+
+
+@_provides("Dynamics.check_run_units")
+def _check_run_units(dynamics, units):
+    from brainspec.symbolic.scale import check_run_units
+
+    return check_run_units(dynamics, units)
+
+
+@_provides("SimulationExperiment.time_unit")
+def _time_unit(experiment):
+    from brainspec.symbolic.scale import run_time
+
+    return run_time(experiment).unit
 
 
 # -- rendering and files ---------------------------------------------------------------------
@@ -68,10 +82,12 @@ def _render(spec, format: str):
 
 @_provides("Dynamics.from_yaml")
 @_provides("SimulationExperiment.from_yaml")
-def _from_yaml(cls, source):
+@_provides("Coupling.from_yaml")
+@_provides("Continuation.from_yaml")
+def _from_yaml(cls, source, dialect=None):
     from brainspec.io.yaml import load_spec
 
-    return load_spec(cls, source)
+    return load_spec(cls, source, dialect=dialect)
 
 
 @_provides("ObservationResult.plot")
@@ -224,3 +240,60 @@ def _load_coupling(name: str, parameters):
     from brainspec.network.couplings import coupling_from_db
 
     return coupling_from_db(name, parameters)
+
+
+# -- The Virtual Brain: its objects in and out ---------------------------------------------------
+@_provides("Dynamics.from_tvb")
+def _dynamics_from_tvb(model):
+    from brainspec.interop import dynamics_from_tvb
+
+    return dynamics_from_tvb(model)
+
+
+@_provides("Dynamics.to_tvb")
+def _dynamics_to_tvb(dynamics):
+    from brainspec.interop import dynamics_to_tvb
+
+    return dynamics_to_tvb(dynamics)
+
+
+@_provides("Coupling.from_tvb")
+def _coupling_from_tvb(coupling, coupling_variables):
+    from brainspec.interop import coupling_from_tvb
+
+    return coupling_from_tvb(coupling, coupling_variables)
+
+
+@_provides("Coupling.to_tvb")
+def _coupling_to_tvb(coupling, number_of_nodes, coupling_variables):
+    from brainspec.interop import coupling_to_tvb
+
+    return coupling_to_tvb(coupling, number_of_nodes, coupling_variables)
+
+
+@_provides("Network.from_tvb")
+def _network_from_tvb(connectivity):
+    from brainspec.interop import network_from_tvb
+
+    return network_from_tvb(connectivity)
+
+
+@_provides("Network.to_tvb")
+def _network_to_tvb(network):
+    from brainspec.interop import network_to_tvb
+
+    return network_to_tvb(network)
+
+
+@_provides("SimulationExperiment.from_tvb")
+def _experiment_from_tvb(simulator):
+    from brainspec.interop import experiment_from_tvb
+
+    return experiment_from_tvb(simulator)
+
+
+@_provides("SimulationExperiment.to_tvb")
+def _experiment_to_tvb(experiment):
+    from brainspec.interop import experiment_to_tvb
+
+    return experiment_to_tvb(experiment)

@@ -303,12 +303,21 @@ def _groups(result: ExperimentResult) -> dict[str, xr.Dataset]:
 
 
 def _as_run(experiment, integration: IntegrationResult):
-    """The experiment with the noise seed its run drew when it set none."""
-    noise, seed = experiment.integration.noise, int(integration.data.attrs.get("seed", -1))
-    if noise is None or noise.seed is not None or seed < 0:
+    """The experiment with the seed its run drew when it set none: the noise seed, or without
+    noise the seed of its random initial conditions (``integration.seed``)."""
+    integ, seed = experiment.integration, int(integration.data.attrs.get("seed", -1))
+    noise = integ.noise
+    if seed < 0 or integ.seed is not None:
+        return experiment
+    if noise is None and integ.initial_conditions != "random":
+        return experiment
+    if noise is not None and noise.seed is not None:
         return experiment
     copy = experiment.model_copy(deep=True)
-    copy.integration.noise.seed = seed
+    if noise is None:
+        copy.integration.seed = seed
+    else:
+        copy.integration.noise.seed = seed
     return copy
 
 

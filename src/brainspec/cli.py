@@ -1,6 +1,6 @@
 """The ``brainspec`` command.
 
-``brainspec validate FILE.yaml`` checks a model or experiment (exit status 1 on problems, with the
+``brainspec validate FILE.yaml`` checks a model or experiment, units included (exit status 1 on problems, with the
 message); ``brainspec render FILE.yaml --format markdown`` prints it as YAML, Markdown or LaTeX;
 ``brainspec run EXPERIMENT.yaml -o result.nc [--backend numba]`` runs it and saves the result;
 ``brainspec models`` prints the model database.
@@ -32,14 +32,15 @@ __all__ = ["main"]
 def _validate(args) -> int:
     spec = load_any(Path(args.file))
     dynamics = getattr(spec, "dynamics", spec)
-    dynamics.validate()
-    problems = dynamics.check_units()
+    dynamics.validate(units="off")
+    problems = dynamics.check_units() if args.units != "off" else []
     n_sv, n_p = len(dynamics.state_variables), len(dynamics.parameters)
     plural = "s" if n_sv != 1 else ""
-    print(f"{dynamics.name}: valid ({n_sv} state variable{plural}, {n_p} parameters)")
+    verdict = "unit problems" if problems and args.units == "error" else "valid"
+    print(f"{dynamics.name}: {verdict} ({n_sv} state variable{plural}, {n_p} parameters)")
     for problem in problems:
         print(f"unit problem: {problem}")
-    return 1 if problems and args.strict_units else 0
+    return 1 if problems and args.units == "error" else 0
 
 
 def _render(args) -> int:
@@ -74,7 +75,13 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("validate", help="check a model or experiment YAML file")
     p.add_argument("file")
-    p.add_argument("--strict-units", action="store_true", help="fail on unit problems too")
+    p.add_argument(
+        "--units",
+        choices=["error", "warn", "off"],
+        default="error",
+        help="unit problems fail the check (error, the default), are only printed (warn) or "
+        "are not checked (off)",
+    )
     p.set_defaults(func=_validate)
     p = sub.add_parser("render", help="print a model or experiment as yaml, markdown or latex")
     p.add_argument("file")

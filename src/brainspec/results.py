@@ -7,7 +7,8 @@ method, dt, seed, a hash of the specification and the units of each variable (as
 Examples
 --------
 >>> from brainspec import Dynamics, SimulationExperiment
->>> d = Dynamics(state_variables={"x": {"equation": "-x", "initial_value": 1.0, "unit": "m"}})
+>>> d = Dynamics(state_variables={"x": {"equation": "-x/tau", "initial_value": 1.0, "unit": "m"}},
+...              parameters={"tau": {"value": 1.0, "unit": "s"}})
 >>> exp = SimulationExperiment(dynamics=d)
 >>> exp.integration.step_size, exp.integration.duration = 0.5, 1.0
 >>> res = exp.run("numpy")
@@ -105,7 +106,7 @@ class IntegrationResult:
     def from_trace(cls, experiment, plan, trace: np.ndarray, *, backend: str) -> IntegrationResult:
         """Label a backend's ``(n_records, n_states, n_nodes, 1)`` trace."""
         d = experiment.dynamics
-        time = _time_coordinate(plan.times(), experiment.integration.time_scale)
+        time = _time_coordinate(plan.times(), plan.time_scale)
         values, dims, coords, states = _label_states(experiment, plan, trace[..., 0], ["time"])
         coords["time"] = time
         noise = experiment.integration.noise
@@ -120,7 +121,34 @@ class IntegrationResult:
             "model": d.name,
             "units": json.dumps({s: d.state_variables[s].unit for s in states}),
         }
+        if getattr(plan, "random_start", None) is not None:  # the drawn state at t = 0
+            start, *_ = _label_states(experiment, plan, plan.x0[None, ..., 0], ["time"])
+            attrs["initial_state"] = json.dumps(np.asarray(start[0]).tolist())
         return cls(xr.DataArray(values, dims=dims, coords=coords, attrs=attrs, name=d.name))
+
+    @property
+    def initial_state(self) -> xr.DataArray | None:
+        """The state the run started from at t = 0 when it was drawn
+        (``integration.initial_conditions: random``), labelled like one row of :attr:`data`;
+        None when the run started from the initial values. Kept in saved files (an attribute).
+
+        >>> from brainspec import Dynamics, SimulationExperiment
+        >>> d = Dynamics(state_variables={"x": {"equation": "-x", "domain": {"lo": 0, "hi": 1}}})
+        >>> exp = SimulationExperiment(dynamics=d)
+        >>> exp.integration.step_size, exp.integration.duration = 0.5, 1.0
+        >>> exp.integration.initial_conditions, exp.integration.seed = "random", 1
+        >>> start = exp.run("numpy").integration.initial_state
+        >>> start.dims, bool(0 <= float(start.sel(variable="x")) <= 1)
+        (('variable',), True)
+        """
+        text = self.data.attrs.get("initial_state")
+        if text is None:
+            return None
+        row = self.data.isel(time=0, drop=True)
+        return xr.DataArray(
+            np.asarray(json.loads(text), dtype=float), dims=row.dims, coords=row.coords,
+            name="initial_state",
+        )  # fmt: skip
 
     @property
     def units(self) -> dict[str, str | None]:
@@ -165,7 +193,7 @@ class ExplorationResult:
         else:
             inner = "time"
             times = plan.times()[exploration.subsample - 1 :: exploration.subsample]
-            inner_coord = _time_coordinate(times, experiment.integration.time_scale)
+            inner_coord = _time_coordinate(times, plan.time_scale)
         data, dims, labels, states = _label_states(experiment, plan, data, [*members.dims, inner])
         coords |= labels
         coords[inner] = inner_coord

@@ -23,6 +23,7 @@ import logging
 from brainspec.engine.run import run_integration
 from brainspec.results import ExperimentResult, IntegrationResult
 from brainspec.schema.base import reading
+from brainspec.symbolic.scale import check_run_units
 
 __all__ = ["run_experiment"]
 
@@ -37,13 +38,17 @@ def run_experiment(
     client=None,
     store=None,
     progress: bool | None = None,
+    units: str = "error",
 ) -> ExperimentResult:
     """Run the main integration of ``experiment``, then each observation, exploration and
     continuation.
 
-    ``client`` (a ``dask.distributed.Client``) runs the explorations' chunks on a cluster;
+    The model's units are checked first (:func:`~brainspec.symbolic.scale.check_run_units`):
+    a term whose dimensions cannot match is a :class:`~brainspec.errors.UnitError`, or with
+    ``units="warn"`` a warning, with ``units="off"`` nothing. ``client`` (a ``dask.distributed.Client``) runs the explorations' chunks on a cluster;
     ``store`` (a Zarr path) streams them to disk and resumes an interrupted sweep.
     """
+    check_run_units(experiment.dynamics, units)
     with reading():  # the run reads the specification: serialise it once
         trace, plan, name = run_integration(
             experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress

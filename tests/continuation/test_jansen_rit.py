@@ -157,6 +157,7 @@ def test_cycles_from_the_hopf_point(tmp_path):
     # lower fold, where their period grows without bound
     assert set(cyc.stability.values[1:]) == {"stable"}
     assert "period grew" in cyc.attrs["ends"]
+    assert cyc.attrs["end_labels"] == "hopf; snic"  # a saddle-node on an invariant circle
     [low_fold] = [sp for sp in res.special("fold") if sp.parameters["mu"] > 0]
     assert cyc.mu.values[-1] == pytest.approx(low_fold.parameters["mu"], abs=1e-3)
     assert np.all(cyc.y0_max.values >= cyc.y0_min.values)
@@ -167,4 +168,4 @@ def test_cycles_from_the_hopf_point(tmp_path):
     assert path.stat().st_size > 10_000
     styles = {ln.get_linestyle() for ln in fig.axes[0].get_lines()}
     assert {"-", "--"} <= styles
-    assert sorted(t.get_text() for t in fig.axes[0].texts) == ["H", "LP", "LP"]
+    assert sorted(t.get_text() for t in fig.axes[0].texts) == ["H (super)", "LP", "LP", "SNIC"]

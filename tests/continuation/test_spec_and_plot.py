@@ -121,7 +121,7 @@ def test_result_plot_draws_the_diagram(tmp_path):
     ax = fig.axes[0]
     styles = [ln.get_linestyle() for ln in ax.get_lines() if len(ln.get_xdata()) > 1]
     assert styles.count("-") >= 3 and styles.count("--") == 1  # eq. stable/unstable, max, min
-    assert [t.get_text() for t in ax.texts] == ["H"]
+    assert [t.get_text() for t in ax.texts] == ["H (super)"]
     assert ax.get_xlabel() == "$\\mu$" and ax.get_ylabel() == "$x$"
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert legend == ["stable equilibria", "unstable equilibria", "stable cycles (max, min)"]
@@ -145,7 +145,7 @@ def test_dynamics_plot_bifurcation():
     )
     ax = fig.axes[0]
     assert ax.get_title() == "Hopf normal form" and ax.get_ylabel() == "$y$"
-    assert [t.get_text() for t in ax.texts] == ["H"]
+    assert [t.get_text() for t in ax.texts] == ["H (super)"]
     envelope = [ln for ln in ax.get_lines() if ln.get_color() == "C1"]
     assert max(np.max(ln.get_ydata()) for ln in envelope) == pytest.approx(np.sqrt(0.5))
     with pytest.raises(SpecError, match="continuation"):

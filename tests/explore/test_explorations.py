@@ -94,7 +94,7 @@ def test_zip_mode_has_one_member_dimension(spring):
 @pytest.mark.parametrize("backend", ["numpy", "numba", "jax", "llvm"])
 @pytest.mark.parametrize("with_spectrum", [True, False])
 def test_reductions_equal_reductions_of_the_trace(spring, backend, with_spectrum):
-    exp = mass_experiment(spring, duration=600.0)
+    exp = mass_experiment(spring, duration=6000.0)
     exp.integration.transient_time = 50.0
     traces = exp.run("numpy").explorations["mass_sweep"].data
     keep = ["final", "mean", "std", "min", "max", "ptp"]
@@ -114,9 +114,10 @@ def test_reductions_equal_reductions_of_the_trace(spring, backend, with_spectrum
         )
     if with_spectrum:
         freq = red.sel(reduction="dominant_frequency", variable="x").values
-        # omega = sqrt(k/m) per ms; f = omega / 2 pi * 1000 Hz; resolution 1/0.55 s
-        expected = np.sqrt(1e-4 / np.array([0.5, 1.0, 2.0])) / (2 * np.pi) * 1000
-        np.testing.assert_allclose(freq, expected, atol=1 / 0.55)
+        # the spring is in seconds: omega = sqrt(k/m) per s, f = omega / 2 pi Hz; the
+        # spectrum's resolution is 1 / 5950 s
+        expected = np.sqrt(1e-4 / np.array([0.5, 1.0, 2.0])) / (2 * np.pi)
+        np.testing.assert_allclose(freq, expected, atol=1 / 5950)
 
 
 def test_subsampled_trace(spring):

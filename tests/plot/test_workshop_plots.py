@@ -39,7 +39,7 @@ def test_spring_timeseries(spring, tmp_path):
     ]
     assert legend_texts(ax) == ["$x(0) = -1$", "$x(0) = -2$", "$x(0) = -3$"]
     assert ax.get_ylabel() == "$x$ [$\\mathrm{m}$]"
-    assert ax.get_xlabel() == "time [ms]"
+    assert ax.get_xlabel() == "time [s]"  # the spring's units put its time in seconds
     # an undamped oscillation keeps its amplitude: |x| comes back to the start
     assert np.abs(lines[2].get_ydata()).max() == pytest.approx(3.0, rel=1e-3)
 

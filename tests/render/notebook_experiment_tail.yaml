@@ -2,7 +2,7 @@ integration:
   method: Heun
   abs_tol: 1.0e-10
   rel_tol: 1.0e-10
-  time_scale: ms
+  time_scale: s
   duration: 900.0
   step_size: 1.0
   transient_time: 0.0

@@ -16,6 +16,8 @@ def test_spring_yaml_is_the_notebook_text(spring):
 
 
 def test_experiment_yaml_is_the_notebook_text(spring):
+    """The notebook's text but one word: its ``time_scale: ms`` is ``s`` here, because the
+    spring's units (m, m/s) put its time in seconds (tvbo wrote ms whatever the model)."""
     exp = SimulationExperiment(dynamics=spring)
     exp.integration.duration = 900.0
     exp.integration.step_size = 1.0

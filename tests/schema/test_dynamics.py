@@ -90,7 +90,8 @@ def test_experiment_defaults_match_the_reference(spring):
     exp = SimulationExperiment(dynamics=spring)
     assert exp.integration.method == "Heun"
     assert exp.integration.step_size == 0.01220703125
-    assert exp.integration.time_scale == "ms"
+    assert exp.integration.time_scale is None  # the model's time unit
+    assert exp.time_unit() == "s"  # the spring's units: m and m/s
     assert exp.network.parameters["conduction_speed"].value == 3.0
     assert [n.label for n in exp.network.nodes] == ["node_0"]
 

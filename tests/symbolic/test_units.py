@@ -12,12 +12,12 @@ from pint.util import UnitsContainer
 
 from brainspec.errors import SpecError, UnitError
 from brainspec.symbolic.units import (
-    check_dimensions,
-    dimension_of,
+    conversion_factor,
     parse_unit,
-    per_time,
     registry,
     unit_latex,
+    unit_of,
+    unit_text,
 )
 
 ureg = registry()
@@ -155,12 +155,18 @@ def test_unit_latex_unknown_unit_raises():
         unit_latex("furlongz_per_fortnight")
 
 
-# --- dimension_of -------------------------------------------------------------------------------
+# --- unit_of: dimensions ---------------------------------------------------------------------
+
+
+def dimension_of(expr, units, **options):
+    """The dimensionality :func:`unit_of` finds (``None``: unknown)."""
+    unit = unit_of(expr, units, **options).unit
+    return None if unit is None else unit.dimensionality
 
 
 def test_spring_rhs():
     assert dimension_of(-k * x / m, SPRING) == L / T**2
-    assert str(dimension_of(-k * x / m, SPRING)) == "[length] / [time] ** 2"
+    assert unit_text(unit_of(-k * x / m, SPRING).unit) == "N/kg"
 
 
 def test_damped_spring_is_consistent():
@@ -168,12 +174,12 @@ def test_damped_spring_is_consistent():
 
 
 def test_inconsistent_sum_is_reported_with_both_dimensions():
-    with pytest.raises(UnitError, match=r"\[length\] / \[time\] \(.*\) vs \[length\] \("):
+    with pytest.raises(UnitError, match=r"disagree: m/s \('v'\) vs m \('x'\)"):
         dimension_of(v + x, SPRING)
 
 
 def test_exp_of_a_length_is_reported():
-    with pytest.raises(UnitError, match=r"argument of exp .* must be dimensionless.*\[length\]"):
+    with pytest.raises(UnitError, match=r"argument of exp .* must be dimensionless.* is in m\n"):
         dimension_of(sympy.exp(x), SPRING)
     assert dimension_of(sympy.exp(-x * k / (m * g_eff)), SPRING) == DIMLESS
 
@@ -247,73 +253,74 @@ def test_other_elementary_functions_need_dimensionless_arguments():
             dimension_of(fn(x), SPRING)
 
 
-def test_user_function_with_and_without_functions_dims():
-    f = sympy.Function("f")
-    assert dimension_of(f(x), SPRING) is None
-    rules = {"f": lambda dims: dims[0] / T, "g": lambda dims: "mV"}
-    assert dimension_of(f(x) + v, SPRING, functions_dims=rules) == L / T
-    g = sympy.Function("g")
-    assert dimension_of(g(x), SPRING, functions_dims=rules) == parse_unit("mV").dimensionality
+def test_user_functions_have_the_unit_of_their_body():
+    f, u = sympy.Function("f"), sympy.Symbol("u")
+    assert dimension_of(f(x), SPRING) is None  # a function without a body: unknown
+    functions = {"f": ((u,), u / sympy.Symbol("tau"))}
+    units = {**SPRING, "tau": "s"}
+    assert dimension_of(f(x) + v, units, functions=functions) == L / T
     with pytest.raises(UnitError):
-        dimension_of(f(x) + x, SPRING, functions_dims=rules)
+        dimension_of(f(x) + x, units, functions=functions)
+
+
+def test_a_call_whose_body_needs_a_conversion_is_replaced_by_the_converted_body():
+    f, u = sympy.Function("f"), sympy.Symbol("u")
+    functions = {"f": ((u,), sympy.exp(u / sympy.Symbol("v0")))}
+    units = {"x": "mV", "v0": "V"}
+    scaled = unit_of(f(x), units, functions=functions)
+    v0 = sympy.Symbol("v0")
+    assert float(scaled.expr.subs({x: 20.0, v0: 0.02})) == pytest.approx(float(sympy.E))
+    assert scaled.conversions and scaled.conversions[0].startswith("in f: ")
+    assert unit_of(f(x), {"x": "V", "v0": "V"}, functions=functions).expr == f(x)
 
 
 def test_derivative():
     assert dimension_of(sympy.Derivative(x, t), {**SPRING, "t": "s"}) == L / T
 
 
-# --- per_time and check_dimensions --------------------------------------------------------------
+# --- unit_of: scales ----------------------------------------------------------------------------
 
 
-def test_per_time():
-    assert per_time("m_per_s") == L / T**2
-    assert per_time("m") == L / T
-    assert per_time("dimensionless") == 1 / T
-    assert per_time(None) is None
+def test_conversion_factor_is_exactly_one_for_equal_scales():
+    assert conversion_factor(parse_unit("s"), parse_unit("ms")) == 1000.0
+    assert conversion_factor(parse_unit("kHz") * parse_unit("ms"), ureg.dimensionless) == 1.0
+    assert conversion_factor(parse_unit("nA") / parse_unit("pC"), parse_unit("kHz")) == 1.0
+    with pytest.raises(UnitError, match="mV cannot be converted to ms"):
+        conversion_factor(parse_unit("mV"), parse_unit("ms"))
 
 
-def test_check_dimensions_ok_and_skipped():
-    where = "state variable 'v'"
-    assert check_dimensions(-k * x / m, SPRING, per_time("m_per_s"), where=where) is None
-    assert check_dimensions(q, SPRING, per_time("m_per_s"), where=where) is None
-    assert check_dimensions(-k * x / m, SPRING, None, where=where) is None
-    assert check_dimensions(-k * x / m, SPRING, "m_per_s2", where=where) is None
+def test_terms_of_another_scale_are_converted_to_the_target():
+    tau, w = sympy.symbols("tau w")
+    units = {"v": "mV", "tau": "s", "w": "mV/ms"}
+    scaled = unit_of(w - v / tau, units, target="mV/ms")
+    assert scaled.expr.subs({v: 2.0, tau: 0.001, w: 0.5}) == pytest.approx(0.5 - 2.0)
+    assert len(scaled.conversions) == 1 and "from mV/s to mV/ms (x 0.001)" in scaled.conversions[0]
+    assert unit_text(scaled.unit) == "mV/ms"
 
 
-def test_check_dimensions_reports_mismatch():
-    msg = check_dimensions(
-        -k * x, SPRING, per_time("m_per_s"), where="state variable 'v'", lhs="d v/dt"
-    )
-    assert msg is not None
-    assert msg.startswith("state variable 'v': rhs has dimension [mass] * [length] / [time] ** 2")
-    assert msg.endswith("but d v/dt must have [length] / [time] ** 2")
+def test_consistent_expressions_are_the_same_objects():
+    expr = g_eff - c * v / m - k * x / m
+    scaled = unit_of(expr, SPRING, target="m/s**2")
+    assert scaled.expr is expr and scaled.conversions == ()
 
 
-def test_check_dimensions_suggests_missing_time_constant():
-    msg = check_dimensions(v, SPRING, per_time("m_per_s"), where="state variable 'v'")
-    assert "time constant" in msg
+def test_without_a_target_terms_take_the_first_terms_unit():
+    units = {"a": "ms", "b": "s"}
+    aa, bb = sympy.symbols("a b")
+    scaled = unit_of(aa + bb, units)
+    assert scaled.expr.subs({aa: 1.0, bb: 1.0}) == pytest.approx(1001.0)
+    assert unit_text(scaled.unit) == "ms"
 
 
-def test_check_dimensions_turns_inner_errors_into_messages():
-    msg = check_dimensions(v + x, SPRING, per_time("m"), where="state variable 'x'")
-    assert msg.startswith("state variable 'x': terms of ")
-    assert "[length] / [time]" in msg and "vs [length]" in msg
-    msg = check_dimensions(sympy.exp(x), SPRING, DIMLESS, where="observable 'y'")
-    assert msg.startswith("observable 'y': ") and "dimensionless" in msg
+def test_function_arguments_are_converted_to_dimensionless():
+    tau = sympy.Symbol("tau")
+    scaled = unit_of(sympy.exp(-t / tau), {"t": "ms", "tau": "s"})
+    assert float(scaled.expr.subs({t: 1000.0, tau: 1.0})) == pytest.approx(float(sympy.exp(-1)))
 
 
-def test_check_dimensions_zero_rhs_suits_any_unit():
-    assert (
-        check_dimensions(sympy.Integer(0), SPRING, per_time("m"), where="state variable 'x'")
-        is None
-    )
-    assert check_dimensions(0, SPRING, per_time("m"), where="state variable 'x'") is None
-    msg = check_dimensions(sympy.Integer(1), SPRING, per_time("m"), where="state variable 'x'")
-    assert msg is not None and "rhs has dimension dimensionless" in msg
-
-
-def test_units_mapping_may_hold_dimensionalities_and_pint_units():
-    units = {"k": parse_unit("N_per_m").dimensionality, "x": parse_unit("m"), "m": "kg"}
-    assert dimension_of(-k * x / m, units) == L / T**2
-    where = "state variable 'v'"
-    assert check_dimensions(-k * x / m, units, per_time("m_per_s"), where=where) is None
+def test_comparisons_and_branches_are_converted():
+    vt = sympy.Symbol("v_th")
+    units = {"v": "mV", "v_th": "V"}
+    scaled = unit_of(sympy.Piecewise((v, v > vt), (0, True)), units)
+    assert scaled.expr.subs({v: 30.0, vt: 0.02}) == 30.0  # 30 mV > 20 mV
+    assert scaled.expr.subs({v: 10.0, vt: 0.02}) == 0

@@ -38,7 +38,7 @@ __all__ = ["Setting", "domain_box", "exact", "program", "setting"]
 
 def program(dynamics):
     """The lowered program of ``dynamics`` (shared with the simulator's cache)."""
-    dynamics.validate()
+    dynamics.validate(units="off")
     return lowered(dynamics)
 
 

@@ -163,9 +163,12 @@ class NetworkStep:
 
 def initial_history(plan: RunPlan) -> np.ndarray:
     """The history buffer before step 0: every row holds the initial state of its coupling
-    variable (at least one row, so that a backend can carry it even without a coupling)."""
+    variable (at least one row, so that a backend can carry it even without a coupling), or
+    the plan's drawn ``history`` (random initial conditions)."""
     cp = plan.kernel.coupling
     rows = cp.history_states if cp is not None else ()
+    if getattr(plan, "history", None) is not None:
+        return np.array(plan.history, dtype=float)
     H = np.zeros((plan.network.horizon, max(len(rows), 1), *plan.batch_shape))
     for r, s in enumerate(rows):
         H[:, r] = plan.x0[s][None]

@@ -245,6 +245,8 @@ def simulate_network(plan: RunPlan, integrate_network) -> np.ndarray:
     H = np.empty((batch, max(len(rows), 1), net.n_nodes, net.horizon))
     for r, s in enumerate(rows):
         H[:, r, :, :] = plan.x0[s].T[:, :, None]  # history before 0: the initial state
+    if plan.history is not None:  # drawn (random initial conditions): (horizon, rows, N, B)
+        H[...] = np.transpose(plan.history, (3, 1, 2, 0))
     SP = np.concatenate([*net.stimulus_params, np.zeros((0, batch))])
     SW = np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes)
     edges = (

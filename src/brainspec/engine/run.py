@@ -32,21 +32,25 @@ from collections.abc import Mapping
 import numpy as np
 
 from brainspec.budget import check_memory, dimensions
-from brainspec.errors import SimulationError, SpecError, did_you_mean
+from brainspec.errors import SimulationError, SpecError, UnitError, did_you_mean
 from brainspec.lower.kernel import KernelSpec
 from brainspec.lower.network import lower_coupling, lower_stimuli
-from brainspec.lower.plan import NetworkArrays, RunPlan, check_trace
+from brainspec.lower.plan import NetworkArrays, RandomStart, RunPlan, check_trace
 from brainspec.lower.program import Program, program_of
 from brainspec.network.connectome import edges
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
+from brainspec.symbolic.scale import run_time
+from brainspec.symbolic.units import conversion_factor, parse_unit
 
 __all__ = [
     "check_finite",
+    "clamp_intervals",
     "history_numbers",
     "make_plan",
     "network_arrays",
     "noise_seed",
     "plan_of",
+    "random_start",
     "run_integration",
     "steps_of",
     "sweepable_parameters",
@@ -99,7 +103,7 @@ def make_plan(
         The number of members (default: from the arrays given, else 1).
     """
     d = experiment.dynamics
-    d.validate()
+    d.validate(units="off")  # the structure; the unit policy is the runner's
     integ = experiment.integration
     if integ.is_adaptive:
         raise SpecError(f"method '{integ.method}' is adaptive and has no fixed-step plan")
@@ -151,27 +155,25 @@ def make_plan(
 
     method = "map" if d.is_discrete else integ.method
     sigma, noise_states, kind, seed = _noise(experiment, prog, (n_nodes, batch))
-    domains = [state_entry(d, s).domain for s in states]
-    clamp = tuple(
-        (i, float(domain.lo), float(domain.hi))
-        for i, domain in enumerate(domains)
-        if domain is not None and domain.enforce == "clamp"
-    )
-    dt = integ.step_size
+    clamp = clamp_intervals(d, states)
+    clock = run_time(experiment)  # durations in time_scale, the run in the model's time
+    dt = integ.step_size * clock.factor
     coupling = lower_coupling(experiment, prog)
     stimuli = lower_stimuli(experiment, prog)
     network = None
     if coupling is not None or stimuli:
         network = network_arrays(experiment, coupling, batch, dt, overrides)
-    n_steps = steps_of(integ.duration, dt, "duration")
-    n_transient = steps_of(integ.transient_time, dt, "transient_time")
+    n_steps = steps_of(integ.duration * clock.factor, dt, "duration")
+    n_transient = steps_of(integ.transient_time * clock.factor, dt, "transient_time")
     if n_transient >= n_steps:
         raise SpecError(
             f"integration.transient_time ({integ.transient_time}) leaves nothing of duration "
             f"({integ.duration}) to record",
             hint="the transient is part of the duration; make duration longer",
         )
-    return RunPlan(
+    if integ.initial_conditions == "random" and seed is None:
+        seed = noise_seed(experiment)  # the run's seed, drawn and recorded like the noise's
+    plan = RunPlan(
         kernel=KernelSpec(prog, _method_name(method), kind, noise_states, clamp, coupling, stimuli),
         x0=x0,
         params=params,
@@ -181,9 +183,59 @@ def make_plan(
         n_transient=n_transient,
         sigma=sigma,
         seed=seed,
-        time_scale=integ.time_scale,
+        ntau=integ.noise.ntau * clock.factor if sigma is not None else 0.0,
+        time_scale=clock.unit,
         network=network,
     )
+    if integ.initial_conditions == "random" and initial_states is None:
+        plan.random_start = random_start(d, states, clamp, plan)
+        plan.draw_initial()
+    return plan
+
+
+def random_start(dynamics, states, clamp, plan: RunPlan) -> RandomStart:
+    """The :class:`~brainspec.lower.plan.RandomStart` of ``initial_conditions: random``: each
+    state uniform in its ``domain`` (a SpecError naming a state without one)."""
+    lo, hi = np.empty(len(states)), np.empty(len(states))
+    for i, s in enumerate(states):
+        domain = state_entry(dynamics, s).domain
+        if domain is None or not (math.isfinite(domain.lo) and math.isfinite(domain.hi)):
+            raise SpecError(
+                f"integration.initial_conditions is 'random' but state variable '{s}' has "
+                + ("no domain" if domain is None else "an infinite domain")
+                + " to draw its initial value from",
+                hint=f"give it a finite domain (state_variables['{element(s)[0]}'].domain = "
+                "Range(lo=..., hi=...)) or set initial_conditions: initial_value",
+            )
+        lo[i], hi[i] = domain.lo, domain.hi
+    net = plan.network
+    cp = plan.kernel.coupling
+    rows = tuple(cp.history_states) if cp is not None else ()
+    return RandomStart(lo, hi, clamp, rows, net.horizon if net is not None else 1)
+
+
+def clamp_intervals(dynamics, states) -> tuple[tuple[int, float, float], ...]:
+    """``(state index, lo, hi)`` of each state the integration clamps: its ``boundaries``, or
+    its ``domain`` when that says ``enforce: clamp``; an interval infinite on both sides is left
+    out (the kernel clamps only the finite sides).
+
+    >>> from brainspec import Dynamics
+    >>> d = Dynamics(state_variables={
+    ...     "r": {"equation": "-r", "boundaries": {"lo": 0, "hi": float("inf")}},
+    ...     "v": {"equation": "-v", "domain": {"lo": -1, "hi": 1, "enforce": "clamp"}},
+    ...     "w": {"equation": "-w", "domain": {"lo": -1, "hi": 1}}})
+    >>> clamp_intervals(d, ["r", "v", "w"])
+    ((0, 0.0, inf), (1, -1.0, 1.0))
+    """
+    out = []
+    for i, s in enumerate(states):
+        entry = state_entry(dynamics, s)
+        interval = entry.boundaries
+        if interval is None and entry.domain is not None and entry.domain.enforce == "clamp":
+            interval = entry.domain
+        if interval is not None and (math.isfinite(interval.lo) or math.isfinite(interval.hi)):
+            out.append((i, float(interval.lo), float(interval.hi)))
+    return tuple(out)
 
 
 def plan_of(experiment, **options) -> RunPlan:
@@ -221,7 +273,7 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
     speed = np.asarray(speed, dtype=float)
     if np.any(speed <= 0):
         raise SpecError("network.conduction_speed must be positive")
-    edge_lengths = lengths[:, None]
+    edge_lengths = lengths[:, None] * _delay_factor(experiment)  # length / speed in run time
     rows = coupling.history_states if coupling is not None else ()
     _check_history(edge_lengths, speed, dt, max(len(rows), 1), n, batch)
     delays = np.rint(edge_lengths / speed[None, :] / dt).astype(np.int64)
@@ -257,6 +309,26 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
         stimulus_params=stim_params,
         stimulus_weights=stim_weights,
     )
+
+
+def _delay_factor(experiment) -> float:
+    """What ``length / conduction_speed`` (``distance_unit`` over the speed's unit, mm / (mm/ms)
+    by default) is multiplied by to be in the run's time unit (1 for TVB's ms)."""
+    net = experiment.network
+    speed = net.parameters.get("conduction_speed")
+    speed_unit = (speed.unit if speed is not None else None) or f"{net.distance_unit}/ms"
+    where = "network.parameters['conduction_speed'].unit"
+    delay_unit = parse_unit(net.distance_unit, where="network.distance_unit") / parse_unit(
+        speed_unit, where=where
+    )
+    try:
+        return conversion_factor(delay_unit, parse_unit(run_time(experiment).unit))
+    except UnitError:
+        raise SpecError(
+            f"tract lengths in {net.distance_unit} over a conduction speed in {speed_unit} are not "
+            "a time",
+            hint="give the conduction speed in a length per time, e.g. mm_per_ms",
+        ) from None
 
 
 def history_numbers(edge_lengths, speed: float, dt: float, n_history: int, n_nodes: int):
@@ -368,12 +440,21 @@ def _noise(experiment, prog: Program, shape):
 
 
 def noise_seed(experiment) -> int | None:
-    """The experiment's noise seed, or a fresh one (recorded in results) when none is set."""
-    noise = experiment.integration.noise
+    """The run's seed: the experiment's noise seed, or a fresh one (recorded in results) when
+    none is set. Without noise, random initial conditions have one too (``integration.seed``,
+    or a fresh one); otherwise there is none."""
+    integ = experiment.integration
+    noise = integ.noise
     if noise is None:
-        return None
+        if integ.initial_conditions != "random":
+            return None
+        if integ.seed is not None:
+            return integ.seed
+        return int(np.random.SeedSequence().entropy % (2**63))
     if noise.seed is not None:
         return noise.seed
+    if integ.seed is not None:
+        return integ.seed
     return int(np.random.SeedSequence().entropy % (2**63))
 
 

@@ -157,8 +157,9 @@ def _run_batch(
     plan.replicates = members.replicates(index)
     plan.common_noise = exploration.noise == "common"
     plan.noise_substeps = noise_substeps
-    if plan.sigma is not None:
+    if plan.sigma is not None or plan.random_start is not None:
         plan.seed = seed
+        plan.draw_initial()  # random initial conditions, by the members' streams
     stream = None
     if experiment.observations:
         from brainspec.observe.stream import ObservationStream
@@ -307,9 +308,11 @@ def run_exploration(
     backend = _one_backend(experiment, plan, members.size, backend)
     sink = ChunkStore.open(store, experiment, name, members.size, size, shape) if store else None
     with sink if sink is not None else contextlib.nullcontext():
-        if experiment.integration.noise is None:
+        integ = experiment.integration
+        given = integ.seed if integ.noise is None or integ.noise.seed is None else integ.noise.seed
+        if integ.noise is None and integ.initial_conditions != "random":
             seed = None
-        elif experiment.integration.noise.seed is not None or seed is None:
+        elif given is not None or seed is None:
             seed = noise_seed(experiment)
         if sink is None:
             pending = np.arange(members.size)

@@ -24,9 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from brainspec.budget import array_bytes, check_memory, dimensions
+from brainspec.symbolic.scale import RunTime
 
 __all__ = [
-    "TIME_UNITS_PER_SECOND",
     "ChunkSink",
     "check_kept",
     "dominant_frequency",
@@ -39,18 +39,16 @@ KEEP_FIX = (
     "subsample keeps fewer rows"
 )
 
-#: how many time units make a second, for frequencies in Hz
-TIME_UNITS_PER_SECOND = {"ms": 1000.0, "s": 1.0}
-
 
 def dominant_frequency(trace: np.ndarray, dt: float, time_scale: str = "ms") -> np.ndarray:
-    """The frequency of the largest spectral peak along axis 0 (DC excluded)."""
+    """The frequency of the largest spectral peak along axis 0 (DC excluded), in Hz for a
+    ``dt`` in ``time_scale``."""
     n = trace.shape[0]
     if n < 2:
         return np.full(trace.shape[1:], np.nan)
     spectrum = np.abs(np.fft.rfft(trace - trace.mean(axis=0), axis=0))
     spectrum[0] = -1.0
-    freqs = np.fft.rfftfreq(n, d=dt) * TIME_UNITS_PER_SECOND.get(time_scale, 1.0)
+    freqs = np.fft.rfftfreq(n, d=dt * RunTime(time_scale).in_seconds())
     return freqs[np.argmax(spectrum, axis=0)]
 
 

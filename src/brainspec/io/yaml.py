@@ -289,22 +289,35 @@ def _line_of(loc: tuple, lines: dict[tuple, int]) -> int | None:
     return None
 
 
-def load_spec(cls, source: str | Path, *, name: str = "<text>"):
+def load_spec(cls, source: str | Path, *, name: str = "<text>", dialect: str | None = None):
     """Load a specification class (e.g. Dynamics) from YAML text (called ``name`` in messages)
-    or a file."""
+    or a file.
+
+    ``dialect`` is ``"brainspec"``, ``"tvbo"`` (TVB-O's files, :mod:`brainspec.io.tvbo`) or
+    ``None``: TVB-O's when the document holds a field only TVB-O writes, else brainspec's.
+    """
     text, name = read_source(source, name)
     data, lines = load_yaml(text, name)
+    if dialect not in (None, "brainspec", "tvbo"):
+        raise SpecError(f"unknown dialect {dialect!r}", hint="choose 'brainspec' or 'tvbo'")
+    if dialect != "brainspec":
+        from brainspec.io.tvbo import translate
+
+        data = translate(cls.__name__, data, name, forced=dialect == "tvbo", lines=lines)
     return _validate(cls, data, lines, name)
 
 
 def load_any(source: str | Path):
-    """Load a SimulationExperiment when the document has ``dynamics``, else a Dynamics."""
+    """Load a SimulationExperiment when the document has ``dynamics``, else a Dynamics (either in
+    TVB-O's dialect when it is written so: :mod:`brainspec.io.tvbo`)."""
+    from brainspec.io.tvbo import translate
     from brainspec.schema import Dynamics, SimulationExperiment
 
     text, name = read_source(source)
     data, lines = load_yaml(text, name)
-    cls = SimulationExperiment if isinstance(data, dict) and "dynamics" in data else Dynamics
-    return _validate(cls, data, lines, name)
+    experiment = isinstance(data, dict) and bool({"dynamics", "local_dynamics"} & set(data))
+    cls = SimulationExperiment if experiment else Dynamics
+    return _validate(cls, translate(cls.__name__, data, name, lines=lines), lines, name)
 
 
 def _validate(cls, data: Any, lines: dict[tuple, int], name: str):

@@ -43,6 +43,7 @@ def step(u_x, u_a, t, dt):
 from __future__ import annotations
 
 import keyword
+import math
 import re
 import unicodedata
 from dataclasses import dataclass
@@ -340,11 +341,18 @@ def kernel_source(spec: KernelSpec) -> str:
         )
 
     def clamp(name: str, index: int) -> list[str]:
-        return [
-            f"{name} = minimum(maximum({name}, {lo!r}), {hi!r})"
-            for i, lo, hi in spec.clamp
-            if i == index
-        ]
+        out = []  # only the finite sides: an infinite bound is no clamp (and no `inf` literal)
+        for i, lo, hi in spec.clamp:
+            if i != index:
+                continue
+            value = name
+            if math.isfinite(lo):
+                value = f"maximum({value}, {lo!r})"
+            if math.isfinite(hi):
+                value = f"minimum({value}, {hi!r})"
+            if value != name:
+                out.append(f"{name} = {value}")
+        return out
 
     step_args = [*args, "dt", *(f"w_{s}" for s in noisy)]
     body: list[str] = []

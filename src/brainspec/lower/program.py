@@ -46,6 +46,7 @@ from brainspec.schema.base import data_of
 from brainspec.symbolic.model import TIME, ParsedDynamics
 from brainspec.symbolic.modes import mode_expressions, parameter_shape
 from brainspec.symbolic.parse import called_functions, free_names
+from brainspec.symbolic.scale import scaled_model
 
 __all__ = [
     "MAX_PROGRAMS",
@@ -273,7 +274,9 @@ def lower(spec, noise_expression: str | None = None) -> Program:
     integration = getattr(spec, "integration", None)
     if noise_expression is None and integration is not None and integration.noise is not None:
         noise_expression = integration.noise.expression
-    parsed: ParsedDynamics = dynamics.scalar_form()
+    # the scalar form with every term in the model's unit system (the same expressions when
+    # the units are consistent; see brainspec.symbolic.scale)
+    parsed: ParsedDynamics = scaled_model(dynamics).parsed
     funcs = parsed.functions
     # small leaf functions (a sigmoid) are inlined: a call costs more than their arithmetic
     small = {

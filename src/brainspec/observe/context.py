@@ -29,11 +29,9 @@ import xarray as xr
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.symbolic.modes import element
+from brainspec.symbolic.scale import RunTime, run_time
 
-__all__ = ["TIME_IN_SECONDS", "ObservationContext", "Streamed", "computed_once"]
-
-#: seconds per unit of the run's time scale
-TIME_IN_SECONDS = {"ms": 1e-3, "s": 1.0}
+__all__ = ["ObservationContext", "Streamed", "computed_once"]
 
 
 @dataclass
@@ -49,6 +47,11 @@ class ObservationContext:
     scale: str
     dynamics: Any = None
     keep_batch: bool = False
+
+    @property
+    def in_seconds(self) -> float:
+        """Seconds per unit of the run's time (``scale``): 0.001 for ms."""
+        return RunTime(self.scale).in_seconds()
 
     @classmethod
     def of(cls, experiment, trace, times, dt: float, states=None) -> ObservationContext:
@@ -85,9 +88,7 @@ class ObservationContext:
         labels = list(experiment.network.labels)
         if len(labels) != n_nodes:
             labels = [str(i) for i in range(n_nodes)]
-        scale = experiment.integration.time_scale
-        if scale not in TIME_IN_SECONDS:
-            raise SpecError(f"observations need time_scale 'ms' or 's', not '{scale}'")
+        scale = run_time(experiment).unit
         empty = np.empty((0, len(states), n_nodes, 1))
         return cls(empty, np.empty(0), dt, states, interest or states, labels, scale, d,
                    keep_batch)  # fmt: skip

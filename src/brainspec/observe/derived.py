@@ -22,7 +22,6 @@ import numpy as np
 import xarray as xr
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.observe.context import TIME_IN_SECONDS
 from brainspec.observe.fc import functional_connectivity
 from brainspec.observe.fcd import fcd, spectrum
 from brainspec.observe.preprocess import BAND, preprocess
@@ -103,7 +102,7 @@ class FCD:
         return _first_bold(observations)
 
     def compute(self, context, name, observation, source):
-        second = 1.0 / TIME_IN_SECONDS[context.scale]
+        second = 1.0 / context.in_seconds
         known = {"window": 60.0 * second, "step": 2.0 * second}
         params = parameters(name, observation, known, "an FCD")
         with named(f"observation '{name}'"):

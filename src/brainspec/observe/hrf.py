@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from brainspec.errors import SpecError
-from brainspec.observe.context import TIME_IN_SECONDS, Streamed
+from brainspec.observe.context import Streamed
 
 __all__ = ["INTERIM_MS", "KERNELS", "HRFBold", "hrf"]
 
@@ -116,7 +116,7 @@ class _Convolved:
         given = parameters(name, observation, known, f"a {kind} observation")
         self.length = given.pop("hrf_length")
         self.params = given
-        to_ms = TIME_IN_SECONDS[context.scale] * 1e3
+        to_ms = context.in_seconds * 1e3
         self.dt_ms = context.dt * to_ms
         self.istep = round(INTERIM_MS / self.dt_ms)
         if self.istep < 1 or abs(self.istep * self.dt_ms - INTERIM_MS) > 1e-9:

@@ -51,7 +51,7 @@ import numpy as np
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.observe.bold import Hemodynamics
-from brainspec.observe.context import TIME_IN_SECONDS, Streamed
+from brainspec.observe.context import Streamed
 from brainspec.observe.derived import FCD, FunctionalConnectivity, Preprocessed, Spectrum, named
 from brainspec.observe.hrf import KERNELS as HRF_KERNELS
 from brainspec.observe.hrf import HRFBold
@@ -170,7 +170,7 @@ class _Hemodynamic:
         self.constants = constants
         warmup = self.params.pop("warmup", None)
         self.period = float(observation.period)
-        self.to_ms = TIME_IN_SECONDS[context.scale] * 1e3
+        self.to_ms = context.in_seconds * 1e3
         diverged = "nan" if context.keep_batch else "raise"  # a sweep: that member's NaN
         with named(self.where):
             self.blood = Hemodynamics(

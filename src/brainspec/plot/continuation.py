@@ -30,6 +30,8 @@ __all__ = ["bifurcation_diagram", "plot_result"]
 STABLE = ("stable node", "stable focus", "stable")
 #: the colours of equilibria, cycles, fold curves and Hopf curves
 COLORS = ("C0", "C1", "C2", "C3")
+#: the ends of cycle families written beside them (see brainspec.analysis.continuation.ends)
+END_TEXTS = {"snic": "SNIC", "homoclinic": "HOM"}
 
 
 def _runs(stable: np.ndarray, special: np.ndarray):
@@ -51,6 +53,13 @@ def _line(ax, x, y, stable, special, color, lw):
 
 def _select(values, node: int):
     return values.isel(node=node).values if "node" in values.dims else values.values
+
+
+def _text(sp) -> str:
+    """A special point's label; a Hopf point's says super- or subcritical (its ``l1``)."""
+    if sp.kind == "hopf" and sp.criticality in ("supercritical", "subcritical"):
+        return f"{sp.label} ({sp.criticality[: -len('critical')]})"
+    return sp.label
 
 
 def _mark(ax, x, y, text, color, labels: bool):
@@ -97,7 +106,11 @@ def plot_result(
     node
         The node drawn, for a network.
     labels
-        Write each special point's label (LP, H, BP, LPC, PD, NS, CP, BT) beside it.
+        Write each special point's label (LP, H, BP, LPC, PD, NS, CP, BT) beside it; a Hopf
+        point's says whether it is supercritical or subcritical: ``H (super)``, ``H (sub)``
+        (the sign of its first Lyapunov coefficient); a family of cycles that ends in a
+        saddle-node on an invariant circle or a homoclinic orbit says so at its end (``SNIC``,
+        ``HOM``).
     title, legend, lw
         The title (default: the model's name; ``False``: none), whether to draw a legend, the
         line width.
@@ -141,10 +154,16 @@ def plot_result(
             handles.setdefault("stable cycles (max, min)", ("-", COLORS[1]))
         if not stable[~special].all():
             handles.setdefault("unstable cycles (max, min)", ("--", COLORS[1]))
+        ends = c.attrs.get("end_labels", "").split("; ")
+        for index, end in zip((0, -1), ends if len(ends) == 2 else (), strict=False):
+            if end in END_TEXTS and labels:
+                y = _select(c[f"{variable}_max"], node)[index]
+                ax.annotate(END_TEXTS[end], (c[par].values[index], y), xytext=(4, -10),
+                            textcoords="offset points", fontsize=8, color=COLORS[1])  # fmt: skip
     for sp in result.special_points:
         if sp.on == "equilibrium":
             y = _select(result.branches[sp.branch][variable], node)[sp.index]
-            _mark(ax, sp.parameters[par], y, sp.label, COLORS[0], labels)
+            _mark(ax, sp.parameters[par], y, _text(sp), COLORS[0], labels)
         elif sp.on == "cycle":
             y = _select(result.branches[sp.branch][f"{variable}_max"], node)[sp.index]
             _mark(ax, sp.parameters[par], y, sp.label, COLORS[1], labels)

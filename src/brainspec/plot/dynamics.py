@@ -215,7 +215,7 @@ def plot_timeseries(
     """
     from brainspec.analysis.trajectories import initial_states
     from brainspec.plot.timeseries import axis_label
-    from brainspec.schema.experiment import Integration
+    from brainspec.symbolic.scale import model_time_unit
 
     names = check_states(dynamics, variables or list(dynamics.state_variables))
     u = initial_states(dynamics, u_0, n_trials)
@@ -241,7 +241,7 @@ def plot_timeseries(
         for i in range(len(u)):
             a.plot(t, X[i, :, j], color=cols[i], label=labels[i] if k == 0 else None, **options)
         a.set_ylabel(axis_label(name, dynamics.state_variables[name].unit))
-    axes[-1].set_xlabel(f"time [{Integration().time_scale}]")
+    axes[-1].set_xlabel(f"time [{model_time_unit(dynamics) or 'ms'}]")
     if legend and 1 < len(u) <= MAX_LEGEND:
         axes[0].legend(title="initial state", loc="best")
     set_title(axes[0], dynamics, title, made)

@@ -21,6 +21,7 @@ import numpy as np
 
 from brainspec.errors import SpecError
 from brainspec.observe.fcd import fcd_histogram
+from brainspec.symbolic.scale import RunTime
 
 __all__ = [
     "hemisphere_order",
@@ -30,8 +31,6 @@ __all__ = [
     "plot_series",
     "plot_spectrum",
 ]
-
-_SECONDS = {"ms": 1e-3, "s": 1.0}
 
 
 def hemisphere_order(labels, centres=None) -> list[int]:
@@ -83,7 +82,7 @@ def plot_fcd(matrix, axes=None, *, time_unit="ms", title=None):
         _, axes = plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained",
                                gridspec_kw={"width_ratios": [1.2, 1.0]})  # fmt: skip
     left, right = axes
-    centres = np.asarray(matrix["window"].values, dtype=float) * _SECONDS[time_unit]
+    centres = np.asarray(matrix["window"].values, dtype=float) * RunTime(time_unit).in_seconds()
     extent = [centres[0], centres[-1], centres[-1], centres[0]]
     image = left.imshow(matrix.transpose("window", "window_").values, extent=extent,
                         vmin=-1.0, vmax=1.0, cmap="RdBu_r")  # fmt: skip
@@ -110,7 +109,7 @@ def plot_series(data, nodes=None, ax=None, *, ylabel=None, time_unit=None):
         labels.index(n) if isinstance(n, str) else int(n) for n in nodes
     ]  # fmt: skip
     unit = time_unit or data["time"].attrs.get("units", "ms")
-    seconds = np.asarray(data["time"].values, dtype=float) * _SECONDS.get(unit, 1.0)
+    seconds = np.asarray(data["time"].values, dtype=float) * RunTime(unit).in_seconds()
     if ax is None:
         _, ax = plt.subplots(figsize=(8.0, 3.6), layout="constrained")
     values = data.transpose("time", "node").values

@@ -4,7 +4,8 @@ Examples
 --------
 >>> from brainspec import Dynamics, SimulationExperiment
 >>> d = Dynamics(state_variables={"x": {"equation": "v", "unit": "m", "initial_value": 1.0},
-...                               "v": {"equation": "-x", "unit": "m_per_s"}})
+...                               "v": {"equation": "-k*x", "unit": "m_per_s"}},
+...              parameters={"k": {"value": 1.0, "unit": "1/s**2"}})
 >>> exp = SimulationExperiment(dynamics=d)
 >>> exp.integration.step_size, exp.integration.duration = 0.1, 10.0
 >>> fig = exp.run("numpy").integration.plot()

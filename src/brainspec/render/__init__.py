@@ -1,4 +1,5 @@
-"""Render specifications as text: lossless YAML, a Markdown report, LaTeX equations.
+"""Render specifications as text: lossless YAML, a Markdown report, LaTeX equations, TVB-O's
+YAML dialect (``"tvbo"``) and a JSON-LD document (``"jsonld"``).
 
 Examples
 --------
@@ -11,7 +12,7 @@ name: Decay
 Traceback (most recent call last):
 ...
 brainspec.errors.SpecError: unknown render format 'html'
-  hint: choose one of yaml, markdown, latex, numpy, numba, jax, llvm
+  hint: choose one of yaml, markdown, latex, tvbo, jsonld, numpy, numba, jax, llvm
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from brainspec.errors import SpecError
 __all__ = ["FORMATS", "render"]
 
 #: the formats: the specification's own, and the generated code of each backend
-FORMATS = ("yaml", "markdown", "latex", *BACKENDS)
+FORMATS = ("yaml", "markdown", "latex", "tvbo", "jsonld", *BACKENDS)
 
 
 def render(spec, format: str = "yaml") -> str:
@@ -40,6 +41,14 @@ def render(spec, format: str = "yaml") -> str:
         from brainspec.render.latex import equations_latex
 
         return equations_latex(spec)
+    if fmt == "tvbo":
+        from brainspec.render.tvbo import to_tvbo
+
+        return to_tvbo(spec)
+    if fmt in ("jsonld", "json-ld"):
+        from brainspec.render.jsonld import to_jsonld
+
+        return to_jsonld(spec)
     if fmt in BACKENDS:
         return kernel_text(spec, fmt)
     raise SpecError(f"unknown render format '{format}'", hint="choose one of " + ", ".join(FORMATS))

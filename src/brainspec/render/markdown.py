@@ -51,6 +51,56 @@ def _domain(rng) -> str:
     return text
 
 
+def _term(curie: str) -> str:
+    """A CURIE as a Markdown link to its IRI (an OBO term's PURL), with its label when known.
+
+    >>> _term("GO:0060079")
+    '[GO:0060079](http://purl.obolibrary.org/obo/GO_0060079) (excitatory postsynaptic potential)'
+    >>> _term("ZZ:1")
+    '`ZZ:1`'
+    """
+    from brainspec.errors import SpecError
+    from brainspec.models.ontology import iri, label
+
+    try:
+        text = f"[{curie}]({iri(curie)})"
+    except SpecError:
+        return f"`{curie}`"
+    known = label(curie)
+    return f"{text} ({known})" if known else text
+
+
+def _grounding(entry) -> str:
+    return ", ".join(_term(c) for c in getattr(entry, "grounding", None) or [])
+
+
+def _ontology(spec) -> list[str]:
+    """The paragraphs of a specification's own ontology fields (label, IRI, definition, grounding)."""
+    lines = []
+    if spec.label:
+        lines.append(f"label: {spec.label}")
+    if spec.iri:
+        lines.append(f"IRI: {_term(spec.iri)}")
+    if spec.grounding:
+        lines.append(f"grounding: {_grounding(spec)}")
+    parts = ["; ".join(lines) + "."] if lines else []
+    if spec.definition:
+        parts.append(f"Definition: {spec.definition}")
+    return parts
+
+
+def _with_grounding(header: list[str], rows: list[list], entries) -> None:
+    """Add a Grounding column (only when some entry has one) and a Definition column (likewise)."""
+    for field, title, cell in (
+        ("grounding", "Grounding", _grounding),
+        ("definition", "Definition", lambda e: e.definition),
+    ):
+        if any(getattr(e, field, None) for e in entries):
+            header.append(title)
+            for row, e in zip(rows, entries, strict=True):
+                row.append(cell(e))
+
+
 def _flags(sv) -> str:
     flags = []
     if sv.variable_of_interest:
@@ -70,6 +120,7 @@ def dynamics_markdown(d, level: int = 2) -> str:
     parts = [f"{h} {d.name}"]
     if d.description:
         parts.append(d.description)
+    parts += _ontology(d)
     summary = (
         f"autonomous: {d.autonomous}; modes: {d.number_of_modes}; "
         f"state variables: {len(d.state_variables)}; parameters: {len(d.parameters)}."
@@ -92,7 +143,13 @@ def dynamics_markdown(d, level: int = 2) -> str:
         for n, sv in d.state_variables.items()
     ]
     header = ["Variable", "Initial Value", "Unit", "Equation", "Domain / Sampling", "Flags"]
-    parts += [f"{hs} State Variables", _table([*header, "Description"], rows)]
+    if any(sv.boundaries is not None for sv in d.state_variables.values()):
+        header.insert(5, "Boundaries (clamped)")  # only a model with boundaries has the column
+        for row, sv in zip(rows, d.state_variables.values(), strict=True):
+            row.insert(5, _domain(sv.boundaries))
+    header.append("Description")
+    _with_grounding(header, rows, list(d.state_variables.values()))
+    parts += [f"{hs} State Variables", _table(header, rows)]
     if d.parameters:
         rows = [
             [
@@ -107,7 +164,9 @@ def dynamics_markdown(d, level: int = 2) -> str:
             for n, p in d.parameters.items()
         ]
         header = ["Parameter", "Value", "Default", "Unit", "Domain / Sampling", "Flags"]
-        parts += [f"{hs} Parameters", _table([*header, "Description"], rows)]
+        header.append("Description")
+        _with_grounding(header, rows, list(d.parameters.values()))
+        parts += [f"{hs} Parameters", _table(header, rows)]
     for title, entries in (
         ("Derived Parameters", d.derived_parameters),
         ("Derived Variables", d.derived_variables),
@@ -138,18 +197,24 @@ def experiment_markdown(exp) -> str:
     parts = [f"# Simulation experiment {exp.id}: {exp.dynamics.name}"]
     if exp.description:
         parts.append(exp.description)
+    parts += _ontology(exp)
+    unit = integ.time_scale or exp.time_unit()
     rows = [
         ["method", integ.method],
-        ["step size", f"{integ.step_size:g} {integ.time_scale}"],
-        ["duration", f"{integ.duration:g} {integ.time_scale}"],
-        ["transient", f"{integ.transient_time:g} {integ.time_scale}"],
+        ["step size", f"{integ.step_size:g} {unit}"],
+        ["duration", f"{integ.duration:g} {unit}"],
+        ["transient", f"{integ.transient_time:g} {unit}"],
     ]
     if integ.is_adaptive:
         rows += [["abs_tol", f"{integ.abs_tol:g}"], ["rel_tol", f"{integ.rel_tol:g}"]]
     if integ.noise is not None:
         noise = integ.noise
-        kind = "multiplicative" if noise.expression else "additive"
+        kind = f"multiplicative ({integ.calculus})" if noise.expression else "additive"
+        if noise.ntau:
+            kind += f", coloured (ntau {noise.ntau:g} {unit})"
         rows.append(["noise", f"{kind}, intensity {noise.intensity}, seed {noise.seed}"])
+    if integ.initial_conditions == "random":
+        rows.append(["initial conditions", "random, uniform in each state's domain"])
     parts += ["## Integration", _table(["Setting", "Value"], rows)]
     net = exp.network
     speed = net.parameters.get("conduction_speed")

@@ -8,7 +8,7 @@ Examples
 """
 
 from brainspec.schema.base import SpecModel
-from brainspec.schema.continuation import Continuation
+from brainspec.schema.continuation import Continuation, TimeIntegration
 from brainspec.schema.dynamics import (
     CouplingInput,
     DerivedParameter,
@@ -47,4 +47,5 @@ __all__ = [
     "SpecModel",
     "StateVariable",
     "Stimulus",
+    "TimeIntegration",
 ]

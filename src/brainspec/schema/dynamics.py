@@ -29,6 +29,7 @@ from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError
 from brainspec.schema.base import SpecModel, behaviour
+from brainspec.schema.ontology import Curie, Iri
 from brainspec.schema.parts import (
     CouplingInput,
     DerivedParameter,
@@ -70,6 +71,11 @@ class Dynamics(SpecModel):
     ``name`` is filled from its key. ``system_type`` unset means a continuous-time system (ODE/SDE);
     ``"discrete"`` makes the equations maps ``x_{t+1} = f(x_t)``.
 
+    Units carry their scale: ``time_unit`` is the unit of the model's time (``"ms"``, ``"s"``);
+    unset, it is inferred from the units of the equations (``x`` in m with ``dx/dt = v`` in m/s
+    means seconds) or, for a model without units, is the experiment's ``time_scale`` (ms).
+    A parameter given as ``0.001 s`` then acts exactly as ``1 ms`` (see :meth:`check_units`).
+
     Examples
     --------
     >>> d = Dynamics(name="Decay", state_variables={"x": {"equation": {"rhs": "-a*x"}}},
@@ -91,6 +97,14 @@ class Dynamics(SpecModel):
     number_of_modes: Annotated[int, Field(ge=1)] = 1
     autonomous: bool = True
     system_type: Literal["continuous", "discrete"] | None = None
+    time_unit: str | None = None
+    iri: Iri | None = None
+    label: str | None = None
+    definition: str | None = None
+    grounding: list[Curie] = Field(default_factory=list)
+    #: fields of another dialect (TVB-O's) that mean nothing here, by their dotted path
+    #: (``"state_variables.y0.distribution"``), kept to be written back (``render("tvbo")``)
+    extensions: dict[str, Any] = Field(default_factory=dict)
 
     @model_validator(mode="before")
     @classmethod
@@ -171,13 +185,15 @@ class Dynamics(SpecModel):
         for a model with one mode."""
         return behaviour("Dynamics.scalar_form")(self)
 
-    def validate(self) -> Dynamics:
+    def validate(self, units: Literal["error", "warn", "off"] = "error") -> Dynamics:
         """Check the whole model; raise :class:`brainspec.SpecError` naming the first problems.
 
         Checks: every state variable has an equation, names are unique across kinds, every
         equation parses under the safe grammar, every name it uses is defined (with did-you-mean),
         derived variables and parameters have no cycles, user functions are called with the
-        right number of arguments. Returns the model itself.
+        right number of arguments, and the units (:meth:`check_units`): a term whose
+        dimensions cannot match is a :class:`brainspec.UnitError`, or with ``units="warn"`` a
+        warning, with ``units="off"`` nothing. Returns the model itself.
 
         Examples
         --------
@@ -189,24 +205,37 @@ class Dynamics(SpecModel):
         brainspec.errors.SpecError: Dynamics 'Dynamics', state variable 'v': unknown name 'mass' (did you mean 'm'?)
             -(k/mass)*x
                 ^^^^
+        >>> leak = Dynamics(state_variables={"V": {"unit": "mV", "equation": "-V"}},
+        ...                 parameters={"tau": {"value": 10.0, "unit": "ms"}}, time_unit="ms")
+        >>> leak.validate()
+        Traceback (most recent call last):
+        ...
+        brainspec.errors.UnitError: Dynamics: state variable 'V': rhs of V is in mV but dV/dt is in mV/ms (is a division by tau missing?)
+          hint: fix the units (or run with units='warn' to go ahead, units='off' to be silent)
         """
         self.scalar_form()
+        behaviour("Dynamics.check_run_units")(self, units)
         return self
 
-    def check_units(self) -> list[str]:
-        """Return the unit problems of the model (empty when consistent).
+    def check_units(self):
+        """The unit report of the model: a list of problems (empty when consistent) with
+        ``.conversions`` (terms of another scale, converted), ``.unchecked`` (quantities
+        without a unit, taken as they stand) and ``.time_unit`` (see the class docstring).
 
-        Each right-hand side must have the dimension of its state variable per time (for maps:
-        of its state variable); derived variables with a unit must match it. Equations that use
-        a symbol without a unit are skipped, not guessed.
+        Each right-hand side must be in its state variable's unit per time unit (for maps:
+        in its state variable's unit); derived quantities with a unit must match it; terms of
+        a sum, comparisons and function arguments must agree. Scales are converted, never
+        refused: a time constant in ``s`` in a model in ``ms`` is multiplied by 1000.
 
         Examples
         --------
         >>> d = Dynamics(state_variables={"x": {"unit": "m", "equation": "v"},
         ...                               "v": {"unit": "m_per_s", "equation": "-k*x"}},
         ...              parameters={"k": {"value": 1.0, "unit": "N_per_m"}})
-        >>> d.check_units()  # doctest: +ELLIPSIS
-        ["state variable 'v': ..."]
+        >>> d.check_units()
+        ["state variable 'v': rhs of v is in N but dv/dt is in m/s**2"]
+        >>> d.check_units().time_unit
+        's'
         """
         return behaviour("Dynamics.check_units")(self)
 
@@ -292,12 +321,42 @@ class Dynamics(SpecModel):
         return behaviour("Dynamics.db_overview")()
 
     @classmethod
-    def from_yaml(cls, source: str | Path) -> Dynamics:
+    def from_yaml(cls, source: str | Path, dialect: str | None = None) -> Dynamics:
         """Load a model from YAML text or a ``.yaml`` file (safe loader; see :mod:`brainspec.io`).
+
+        ``dialect="tvbo"`` reads a file of TVB-O's (:mod:`brainspec.io.tvbo`); left out, a
+        document holding a field only TVB-O writes is read as TVB-O's, any other as brainspec's.
 
         Examples
         --------
         >>> Dynamics.from_yaml("name: Decay\\nstate_variables:\\n  x: {equation: {rhs: -x}}\\n").name
         'Decay'
         """
-        return behaviour("Dynamics.from_yaml")(cls, source)
+        return behaviour("Dynamics.from_yaml")(cls, source, dialect)
+
+    # -- The Virtual Brain ---------------------------------------------------------------------
+    @classmethod
+    def from_tvb(cls, model) -> Dynamics:
+        """The database model of a TVB model instance (``tvb.simulator.models``), with its
+        parameters, variables of interest, ranges and boundaries (see
+        :func:`brainspec.interop.tvb.dynamics_from_tvb`).
+
+        Examples
+        --------
+        >>> from tvb.simulator.models import Generic2dOscillator
+        >>> import numpy as np
+        >>> Dynamics.from_tvb(Generic2dOscillator(a=np.array([-0.5]))).parameters["a"].value
+        -0.5
+        """
+        return behaviour("Dynamics.from_tvb")(model)
+
+    def to_tvb(self):
+        """The TVB model instance of this database model of TVB's, with its values (a
+        SpecError when TVB has no class for it or its equations were edited).
+
+        Examples
+        --------
+        >>> Dynamics.from_db("JansenRit").to_tvb().A
+        array([3.25])
+        """
+        return behaviour("Dynamics.to_tvb")(self)

@@ -12,8 +12,9 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, field_validator, model_validator
 
@@ -25,6 +26,7 @@ from brainspec.schema.dynamics import Dynamics, Equation
 from brainspec.schema.exploration import Exploration
 from brainspec.schema.network import Coupling, Network, Stimulus
 from brainspec.schema.observation import Observation
+from brainspec.schema.ontology import Curie, Iri
 
 __all__ = ["Integration", "Noise", "SimulationExperiment"]
 
@@ -34,7 +36,21 @@ NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 _DERIVED_INTEGRATION_KEYS = ("number_of_stages", "intermediate_expressions", "update_expression")
 
 
-class Noise(SpecModel):
+class _QuietDefaults(SpecModel):
+    """A spec class whose ``QUIET`` fields are left out of its data while they hold their
+    default, so that a file says them only when they are used."""
+
+    QUIET: ClassVar[tuple[str, ...]] = ()
+
+    def to_data(self) -> dict[str, Any]:
+        data = super().to_data()
+        for name in self.QUIET:
+            if getattr(self, name) == type(self).model_fields[name].default:
+                data.pop(name, None)
+        return data
+
+
+class Noise(_QuietDefaults):
     """Noise ``dX = f dt + g dW``: additive (``g = intensity``) or multiplicative (``expression``).
 
     ``intensity`` is sigma, one value for every target or a value per state variable; ``targets``
@@ -46,6 +62,18 @@ class Noise(SpecModel):
     ``nsig`` carries over as it is; ``intensity`` then holds ``sqrt(2 nsig)`` (both are kept,
     and must agree when both are given).
 
+    ``ntau > 0`` makes the noise coloured as TVB's ``ntau`` does (in the units of
+    ``step_size``): with ``E = exp(-dt/ntau)`` a unit-variance sequence
+    ``eta <- E*eta + sqrt(1 - E**2)*z`` (started from a standard normal draw), and each step's
+    increment ``g * dt * sqrt(1/ntau) * eta`` in place of ``g * sqrt(dt) * z``. That is not the
+    textbook Ornstein-Uhlenbeck forcing with the same white-noise limit: its variance is
+    ``g**2/ntau``, twice the OU forcing's ``g**2/(2 ntau)`` (see
+    :class:`brainspec.lower.plan.ColouredNoise`). ``ntau = 0`` (default) is white noise.
+
+    Multiplicative noise (``expression``) is read in the calculus of the integration method,
+    :attr:`Integration.calculus`: stochastic Heun converges to the Stratonovich solution,
+    Euler-Maruyama to the Ito one, as in TVB.
+
     Examples
     --------
     >>> Noise(intensity=0.1, seed=42).targets is None
@@ -54,6 +82,8 @@ class Noise(SpecModel):
     0.1
     >>> Noise(nsig={"y4": 2e-6}).intensity
     {'y4': 0.002}
+    >>> Noise(intensity=0.1, ntau=5.0).ntau
+    5.0
     """
 
     intensity: (
@@ -70,6 +100,9 @@ class Noise(SpecModel):
     targets: list[str] | None = None
     expression: str | None = None
     seed: int | None = None
+    ntau: NonNegativeFloat = 0.0
+
+    QUIET: ClassVar[tuple[str, ...]] = ("ntau",)  # written only for coloured noise
 
     @model_validator(mode="after")
     def _from_nsig(self) -> Noise:
@@ -115,17 +148,30 @@ class IntermediateExpression(SpecModel):
     conditional: bool = False
 
 
-class Integration(SpecModel):
+class Integration(_QuietDefaults):
     """How to integrate: method, step, duration, tolerances (adaptive methods), noise.
 
     Fixed-step methods are ``Euler``, ``Heun`` (default) and ``RK4``; adaptive ones ``dopri5``,
-    ``tsit5`` and ``lsoda``. Times are in ``time_scale`` units (ms). ``transient_time`` is
+    ``tsit5`` and ``lsoda``. ``duration``, ``step_size`` and ``transient_time`` are in
+    ``time_scale``; unset, that is the model's time unit (``Dynamics.time_unit``, declared or
+    inferred from its units: seconds for the spring, ms for TVB's models), ms for a model
+    without units. Given otherwise (``time_scale="s"`` for a model in ms), they are converted
+    to the model's time, in which the run and its results are. ``transient_time`` is
     integrated and dropped from the result. The stage description written to YAML
     (``number_of_stages``, ``intermediate_expressions``, ``update_expression``) is derived from
     ``method``; when read back it must agree with it.
 
+    ``initial_conditions`` is ``"initial_value"`` (default: each state starts at its
+    ``initial_value``) or ``"random"``, TVB's default: each state is drawn uniformly within its
+    ``domain`` (which it then needs), independently per node and mode, and clamped to its
+    ``boundaries``; a delayed network draws every row of its history the same way. The draws use
+    the run's seed: ``noise.seed`` with noise, else ``seed`` (drawn and recorded when unset, like
+    the noise seed). The drawn state is in the result (``IntegrationResult.initial_state``).
+
     Examples
     --------
+    >>> Integration(initial_conditions="random", seed=3).seed
+    3
     >>> Integration().method, Integration().step_size
     ('Heun', 0.01220703125)
     >>> Integration(method="rk5")
@@ -138,13 +184,17 @@ class Integration(SpecModel):
     method: str = "Heun"
     abs_tol: PositiveFloat = 1e-10
     rel_tol: PositiveFloat = 1e-10
-    time_scale: str = "ms"
+    time_scale: str | None = None
     duration: PositiveFloat = 1000.0
     step_size: PositiveFloat = 0.01220703125
     transient_time: NonNegativeFloat = 0.0
     scipy_ode_base: bool = False
     delayed: bool = True
     noise: Noise | None = None
+    initial_conditions: Literal["initial_value", "random"] = "initial_value"
+    seed: int | None = None
+
+    QUIET: ClassVar[tuple[str, ...]] = ("initial_conditions",)
 
     @model_validator(mode="before")
     @classmethod
@@ -174,10 +224,40 @@ class Integration(SpecModel):
         method(self.method)  # a SpecError naming the known methods
         return self
 
+    @model_validator(mode="after")
+    def _one_seed(self) -> Integration:
+        noise = self.noise
+        if noise is not None and None not in (noise.seed, self.seed) and noise.seed != self.seed:
+            raise SpecError(
+                f"integration.seed ({self.seed}) and integration.noise.seed ({noise.seed}) "
+                "disagree: with noise, the noise seed is the run's seed",
+                hint="give one of them (noise.seed seeds the noise and random initial conditions)",
+            )
+        return self
+
     @property
     def is_adaptive(self) -> bool:
         """True for the adaptive methods (dopri5, tsit5, lsoda)."""
         return method(self.method).adaptive
+
+    @property
+    def calculus(self) -> str | None:
+        """The stochastic calculus multiplicative noise is read in, fixed by ``method``:
+        ``"Stratonovich"`` for stochastic Heun (and any stochastic method of several stages,
+        which averages ``g`` over its first two stages), ``"Ito"`` for Euler-Maruyama (``g`` at
+        the start of the step), ``None`` for a method without a stochastic form. TVB's
+        ``HeunStochastic`` and ``EulerStochastic`` read it the same way. Additive noise means
+        the same in both.
+
+        >>> Integration().calculus, Integration(method="Euler").calculus
+        ('Stratonovich', 'Ito')
+        >>> Integration(method="RK4").calculus is None
+        True
+        """
+        tab = method(self.method).tableau
+        if tab is None or not tab.stochastic:
+            return None
+        return "Ito" if tab.stages == 1 else "Stratonovich"
 
     def to_data(self) -> dict[str, Any]:
         data = super().to_data()
@@ -187,6 +267,16 @@ class Integration(SpecModel):
                 out.update(_method_description(self.method))
             out[key] = value
         return out
+
+
+def _with_time_scale(integration: dict[str, Any], unit: str) -> dict[str, Any]:
+    """``integration`` data with ``time_scale: unit`` in its place (after the tolerances)."""
+    out: dict[str, Any] = {}
+    for key, value in integration.items():
+        if key == "duration":
+            out["time_scale"] = unit
+        out[key] = value
+    return out
 
 
 def _method_description(name: str) -> dict[str, Any]:
@@ -244,6 +334,13 @@ class SimulationExperiment(SpecModel):
     observations: dict[str, Observation] = Field(default_factory=dict)
     explorations: dict[str, Exploration] = Field(default_factory=dict)
     continuations: dict[str, Continuation] = Field(default_factory=dict)
+    iri: Iri | None = None
+    label: str | None = None
+    definition: str | None = None
+    grounding: list[Curie] = Field(default_factory=list)
+    #: sections of TVB-O's dialect kept as data until brainspec has a spec for them
+    #: (``optimizations``, ...), by their dotted path
+    extensions: dict[str, Any] = Field(default_factory=dict)
 
     @field_validator("dynamics", mode="before")
     @classmethod
@@ -290,19 +387,36 @@ class SimulationExperiment(SpecModel):
         return self
 
     def to_data(self) -> dict[str, Any]:
+        """Plain data; ``integration.time_scale`` is written as the unit the run's times are
+        in (the model's time unit when unset), so that the file says it."""
         self.complete()
         out: dict[str, Any] = {}
         for key, value in super().to_data().items():
             out[key] = value
             if key == "id":
                 out["model"] = self.dynamics.name
+        if self.integration.time_scale is None:
+            with contextlib.suppress(SpecError):  # a model that does not parse: left unset
+                out["integration"] = _with_time_scale(out["integration"], self.time_unit())
         return out
+
+    def time_unit(self) -> str:
+        """The unit the run's times (and the results' time axes) are in: the model's time
+        unit, or ``integration.time_scale`` for a model without units (ms by default).
+
+        >>> from brainspec import Dynamics
+        >>> SimulationExperiment(dynamics=Dynamics.from_db("SpringMass")).time_unit()
+        's'
+        """
+        return behaviour("SimulationExperiment.time_unit")(self)
 
     def run(self, backend: str = "auto", **options):
         """Run the experiment; returns a :class:`~brainspec.results.ExperimentResult`.
 
         ``backend`` is ``"auto"`` (default), ``"numpy"``, ``"numba"``, ``"jax"`` or ``"llvm"``.
         ``keep_nonfinite=True`` returns a diverging run instead of raising SimulationError.
+        The model's units are checked first: a term whose dimensions cannot match is a
+        :class:`~brainspec.errors.UnitError` (``units="warn"``: a warning; ``"off"``: nothing).
 
         Examples
         --------
@@ -323,6 +437,46 @@ class SimulationExperiment(SpecModel):
         return self.render("markdown")
 
     @classmethod
-    def from_yaml(cls, source: str | Path) -> SimulationExperiment:
-        """Load an experiment from YAML text or a file (safe loader)."""
-        return behaviour("SimulationExperiment.from_yaml")(cls, source)
+    def from_yaml(cls, source: str | Path, dialect: str | None = None) -> SimulationExperiment:
+        """Load an experiment from YAML text or a file (safe loader).
+
+        TVB-O's experiment and continuation files are read as they are (detected, or
+        ``dialect="tvbo"``; see :mod:`brainspec.io.tvbo_files`): what has no field here (their
+        optimisations, pipelines, BIDS references ...) is kept in ``extensions``.
+        """
+        return behaviour("SimulationExperiment.from_yaml")(cls, source, dialect)
+
+    @classmethod
+    def from_tvb(cls, simulator) -> SimulationExperiment:
+        """The experiment a TVB ``Simulator`` runs: model, coupling, connectivity, integrator,
+        noise, monitors, initial conditions and length (see
+        :mod:`brainspec.interop.tvb_simulator`).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from tvb.simulator import integrators, models, simulator
+        >>> from tvb.datatypes.connectivity import Connectivity
+        >>> sim = simulator.Simulator(
+        ...     model=models.Generic2dOscillator(), simulation_length=10.0,
+        ...     connectivity=Connectivity(weights=np.zeros((1, 1)), tract_lengths=np.zeros((1, 1))),
+        ...     integrator=integrators.HeunDeterministic(dt=0.1))
+        >>> exp = SimulationExperiment.from_tvb(sim)
+        >>> exp.integration.method, exp.integration.step_size, exp.integration.duration
+        ('Heun', 0.1, 10.0)
+        """
+        return behaviour("SimulationExperiment.from_tvb")(simulator)
+
+    def to_tvb(self):
+        """A configured TVB ``Simulator`` that runs this experiment (a SpecError naming what
+        TVB cannot represent).
+
+        Examples
+        --------
+        >>> exp = SimulationExperiment(dynamics="Generic2dOscillator")
+        >>> exp.integration.step_size, exp.integration.duration = 0.1, 10.0
+        >>> sim = exp.to_tvb()
+        >>> type(sim.integrator).__name__, sim.simulation_length
+        ('HeunDeterministic', 10.0)
+        """
+        return behaviour("SimulationExperiment.to_tvb")(self)

@@ -18,13 +18,15 @@ brainspec.errors.SpecError: Network: weights must be a square matrix; got 1 x 2
 from __future__ import annotations
 
 import math
-from typing import Annotated, ClassVar
+from pathlib import Path
+from typing import Annotated, Any, ClassVar
 
 from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError
 from brainspec.schema.base import SpecModel, behaviour
 from brainspec.schema.dynamics import Parameter
+from brainspec.schema.ontology import Curie, Iri
 
 __all__ = ["Coupling", "Network", "Node", "Stimulus"]
 
@@ -160,6 +162,34 @@ class Network(SpecModel):
         """A fresh copy of a named connectome, e.g. ``"connectivity_76"`` (needs tvb-data)."""
         return behaviour("Network.from_db")(name, conduction_speed)
 
+    @classmethod
+    def from_tvb(cls, connectivity) -> Network:
+        """A network of a TVB ``Connectivity``: weights, tract lengths, labels, centres and
+        speed (see :func:`brainspec.interop.tvb_network.network_from_tvb`).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from tvb.datatypes.connectivity import Connectivity
+        >>> c = Connectivity(weights=np.array([[0.0, 1.0], [2.0, 0.0]]), speed=np.array([2.0]),
+        ...                  tract_lengths=np.array([[0.0, 6.0], [6.0, 0.0]]))
+        >>> net = Network.from_tvb(c)
+        >>> net.weights, net.conduction_speed
+        ([[0.0, 1.0], [2.0, 0.0]], 2.0)
+        """
+        return behaviour("Network.from_tvb")(connectivity)
+
+    def to_tvb(self):
+        """A configured TVB ``Connectivity`` of this network (mm and ms).
+
+        Examples
+        --------
+        >>> Network(weights=[[0, 1], [1, 0]], lengths=[[0, 9], [9, 0]]).to_tvb().delays
+        array([[0., 3.],
+               [3., 0.]])
+        """
+        return behaviour("Network.to_tvb")(self)
+
     @property
     def conduction_speed(self) -> float:
         """The conduction speed (``distance_unit`` per ``time_unit``; 3 mm/ms by default)."""
@@ -189,6 +219,25 @@ class Coupling(SpecModel):
     post_expression: str = "gx"
     parameters: dict[str, Parameter] = Field(default_factory=dict)
     targets: list[str] | None = None
+    iri: Iri | None = None
+    label: str | None = None
+    definition: str | None = None
+    grounding: list[Curie] = Field(default_factory=list)
+    #: fields of TVB-O's dialect that mean nothing here, by their dotted path, kept
+    extensions: dict[str, Any] = Field(default_factory=dict)
+
+    @classmethod
+    def from_yaml(cls, source: str | Path, dialect: str | None = None) -> Coupling:
+        """Load a coupling from YAML text or a ``.yaml`` file; TVB-O's coupling files
+        (``pre_expression: {rhs: ...}``, ``delayed``, ...) are read as they are
+        (:mod:`brainspec.io.tvbo_files`; ``dialect="tvbo"`` forces it).
+
+        Examples
+        --------
+        >>> Coupling.from_yaml("name: L\\npost_expression: {rhs: a*gx}\\nparameters: {a: {value: 0.1}}\\n").post_expression
+        'a*gx'
+        """
+        return behaviour("Coupling.from_yaml")(cls, source, dialect)
 
     @classmethod
     def list_db(cls) -> list[str]:
@@ -212,6 +261,32 @@ class Coupling(SpecModel):
         0.1
         """
         return behaviour("Coupling.from_db")(name, parameters)
+
+    @classmethod
+    def from_tvb(cls, coupling, coupling_variables: int = 1) -> Coupling:
+        """The coupling of a TVB coupling instance, with its parameters (see
+        :func:`brainspec.interop.tvb_network.coupling_from_tvb`; ``coupling_variables``: the model's
+        number of them, by which TVB 2.x's Kuramoto divides).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from tvb.simulator.coupling import Linear
+        >>> Coupling.from_tvb(Linear(a=np.array([0.02]))).parameters["a"].value
+        0.02
+        """
+        return behaviour("Coupling.from_tvb")(coupling, coupling_variables)
+
+    def to_tvb(self, number_of_nodes: int | None = None, coupling_variables: int = 1):
+        """The TVB coupling instance of this coupling of TVB's (a SpecError for expressions
+        of one's own; Kuramoto's ``a/N*gx`` needs ``number_of_nodes``).
+
+        Examples
+        --------
+        >>> Coupling.from_db("Linear", parameters={"a": 0.1}).to_tvb().a
+        array([0.1])
+        """
+        return behaviour("Coupling.to_tvb")(self, number_of_nodes, coupling_variables)
 
     @model_validator(mode="after")
     def _names(self) -> Coupling:

@@ -18,6 +18,7 @@ from pydantic import Field, field_validator, model_validator
 from brainspec.budget import check_memory
 from brainspec.errors import SpecError
 from brainspec.schema.base import SpecModel
+from brainspec.schema.ontology import Curie, Iri
 
 __all__ = [
     "CouplingInput",
@@ -168,15 +169,32 @@ class Parameter(SpecModel):
     description: str | None = None
     unit: str | None = None
     domain: Range | None = None
+    iri: Iri | None = None
+    definition: str | None = None
+    grounding: list[Curie] = Field(default_factory=list)
 
 
 class StateVariable(SpecModel):
     """A state variable with its equation of motion.
 
+    ``domain`` is the range the variable is sampled, plotted and randomly started in (TVB's
+    ``state_variable_range``); ``boundaries`` is the interval the integration keeps it in (TVB's
+    ``state_variable_boundaries``): every stage and every step is clamped to it, an infinite side
+    (``-inf``/``inf``, ``.inf`` in YAML) is not clamped. Without ``boundaries``, a ``domain`` with
+    ``enforce: clamp`` clamps instead.
+
     Examples
     --------
     >>> StateVariable(equation="v", unit="m", initial_value=2.0).equation.rhs
     'v'
+    >>> sv = StateVariable(equation="-r", boundaries={"lo": 0.0, "hi": float("inf")})
+    >>> sv.boundaries.to_data()
+    {'lo': 0.0, 'hi': inf, 'log_scale': False}
+    >>> StateVariable(equation="-r", boundaries={"lo": 0.0, "hi": 1.0, "n": 3})
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: StateVariable.boundaries: an interval, not samples: n, step, log_scale and enforce do not apply
+      hint: give only lo and hi (boundaries: {lo: 0.0, hi: .inf})
     """
 
     name: str | None = None
@@ -190,10 +208,27 @@ class StateVariable(SpecModel):
     equation_order: Annotated[int, Field(ge=1)] = 1
     initial_value: FiniteFloat | list[FiniteFloat] = 0.0
     domain: Range | None = None
+    boundaries: Range | None = None
+    iri: Iri | None = None
+    label: str | None = None
+    definition: str | None = None
+    grounding: list[Curie] = Field(default_factory=list)
 
     _normalise_equation = field_validator("equation", mode="before")(
         lambda value: _equation_from_text(value)
     )
+
+    @field_validator("boundaries")
+    @classmethod
+    def _interval_only(cls, value: Range | None) -> Range | None:
+        if value is not None and (
+            value.n is not None or value.step is not None or value.log_scale or value.enforce
+        ):
+            raise SpecError(
+                "an interval, not samples: n, step, log_scale and enforce do not apply",
+                hint="give only lo and hi (boundaries: {lo: 0.0, hi: .inf})",
+            )
+        return value
 
 
 class DerivedVariable(SpecModel):

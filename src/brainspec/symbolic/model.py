@@ -38,7 +38,6 @@ __all__ = [
     "SOFT_KEYWORDS",
     "TIME",
     "ParsedDynamics",
-    "check_units",
     "name_problem",
     "parse_dynamics",
     "parse_scalar",
@@ -289,90 +288,3 @@ def name_problem(name: str) -> tuple[str, str] | None:
     if unicodedata.normalize("NFKC", name) == TIME:
         return ("is reserved for time", "rename it, e.g. 't_'")
     return None
-
-
-def check_units(dynamics: Dynamics) -> list[str]:
-    """The unit problems of a model (see :meth:`brainspec.schema.Dynamics.check_units`).
-
-    Examples
-    --------
-    >>> from brainspec import Dynamics
-    >>> d = Dynamics(state_variables={"x": {"unit": "m", "equation": "v"},
-    ...                               "v": {"unit": "m_per_s", "equation": "-(k/m)*x"}},
-    ...              parameters={"k": {"value": 1.0, "unit": "N_per_m"},
-    ...                          "m": {"value": 1.0, "unit": "kg"}})
-    >>> check_units(d)
-    []
-    """
-    from brainspec.symbolic import units as U
-
-    parsed = parse_dynamics(dynamics)
-    d = dynamics
-    problems: list[str] = []
-    dims: dict[str, object] = {TIME: U.parse_unit("ms").dimensionality}
-
-    def known(name: str, unit: str | None, where: str) -> None:
-        unit_ = U.parse_unit(unit, where=where)
-        dims[name] = None if unit_ is None else unit_.dimensionality
-
-    for name, p in d.parameters.items():
-        known(name, p.unit, f"parameter '{name}'")
-    for name, sv in d.state_variables.items():
-        known(name, sv.unit, f"state variable '{name}'")
-    for name, ci in d.coupling_inputs.items():
-        known(name, ci.unit, f"coupling input '{name}'")
-
-    def function_dims(name):
-        args, body = parsed.functions[name]
-
-        def of(arg_dims):
-            local = dict(dims) | {a.name: ad for a, ad in zip(args, arg_dims, strict=True)}
-            return _dimension(U, body, local, fdims)
-
-        return of
-
-    fdims: dict = {"dot": lambda ds: _product(ds), "mode_sum": lambda ds: ds[0]}
-    fdims.update({name: function_dims(name) for name in parsed.functions})
-    for kind, exprs, entries in (
-        ("derived parameter", parsed.derived_parameters, d.derived_parameters),
-        ("derived variable", parsed.derived_variables, d.derived_variables),
-    ):
-        for name, expr in exprs.items():
-            where = f"{kind} '{name}'"
-            unit = U.parse_unit(entries[name].unit, where=where)
-            if unit is not None:
-                problem = U.check_dimensions(
-                    expr, dims, unit.dimensionality, where=where, functions_dims=fdims
-                )
-                if problem:
-                    problems.append(problem)
-                dims[name] = unit.dimensionality
-            else:
-                dims[name] = _dimension(U, expr, dims, fdims)
-
-    for name, expr in parsed.equations.items():
-        where = f"state variable '{name}'"
-        if dims.get(name) is None:
-            continue
-        unit = U.parse_unit(d.state_variables[name].unit)
-        expected = (
-            unit.dimensionality if d.is_discrete else U.per_time(d.state_variables[name].unit)
-        )
-        problem = U.check_dimensions(expr, dims, expected, where=where, functions_dims=fdims)
-        if problem:
-            problems.append(problem)
-    return problems
-
-
-def _product(dims: list):
-    """The dimension of a product (None when a factor's is unknown)."""
-    if any(d is None for d in dims):
-        return None
-    return dims[0] * dims[1]
-
-
-def _dimension(U, expr, dims, fdims):
-    try:
-        return U.dimension_of(expr, dims, functions_dims=fdims)
-    except SpecError:
-        return None

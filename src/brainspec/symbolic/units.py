@@ -7,16 +7,20 @@ application registry is never changed.
 A unit string is anything pint reads (``'m/s**2'``, ``'1/ms'``, ``'mV**-1'``) or the underscore
 form of model files, ``NUM[_per_DEN]`` or ``per_DEN``: each side is unit tokens joined by ``_`` and
 a token may end in an integer power, so ``'m_per_s2'`` is m/s², ``'nS_per_cm2'`` is nS/cm² and
-``'per_ms'`` is 1/ms. ``None`` or ``''`` means *no unit given*: unknown, not dimensionless. Checks
-compare dimensionality only (``ms`` and ``s`` are both ``[time]``); missing units are skipped, not
-guessed.
+``'per_ms'`` is 1/ms. ``None`` or ``''`` means *no unit given*: unknown, not dimensionless.
+
+:func:`unit_of` finds the unit of an expression with its scale: ``ms`` and ``s`` are both times,
+and a term in ``mV/s`` beside one in ``mV/ms`` is multiplied by 0.001, so that a parameter given
+as ``0.001 s`` acts exactly as ``1 ms``. Missing units are skipped, never guessed; messages speak
+in the units the user wrote (``mV/ms``), not in SI base dimensions.
 """
 
 from __future__ import annotations
 
 import functools
 import re
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Mapping
+from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
@@ -28,9 +32,16 @@ from brainspec.errors import UnitError, did_you_mean
 
 if TYPE_CHECKING:
     import pint
-    from pint.util import UnitsContainer
 
-__all__ = ["check_dimensions", "dimension_of", "parse_unit", "per_time", "registry", "unit_latex"]
+__all__ = [
+    "Scaled",
+    "conversion_factor",
+    "parse_unit",
+    "registry",
+    "unit_latex",
+    "unit_of",
+    "unit_text",
+]
 
 COMMON_UNITS = (
     "1", "dimensionless", "m", "mm", "cm", "s", "ms", "Hz", "kg", "g", "N", "N_per_m", "m_per_s",
@@ -150,229 +161,273 @@ def unit_latex(text: str | None) -> str:
     return out.replace("Ω", r"\Omega").replace("°", r"{}^{\circ}")
 
 
-def _dims(text: Any, where: str) -> UnitsContainer | None:
-    """Dimensionality of a unit string, pint Unit, or dimensionality (passed through)."""
-    from pint.util import UnitsContainer
+def unit_text(unit: pint.Unit | None) -> str:
+    """A unit as the user writes it: ``'mV/ms'``, ``'m/s**2'``, ``'1'`` when dimensionless.
 
-    if isinstance(text, UnitsContainer):
-        return text
-    if hasattr(text, "dimensionality"):
-        return text.dimensionality
-    unit = parse_unit(text, where=where)
-    return None if unit is None else unit.dimensionality
+    >>> unit_text(parse_unit("mV_per_ms")), unit_text(parse_unit("1")), unit_text(None)
+    ('mV/ms', '1', 'no unit')
+    """
+    if unit is None:
+        return "no unit"
+    return f"{unit:~C}" or "1"
 
 
-def _norm(dims: UnitsContainer) -> UnitsContainer:
-    from pint.util import UnitsContainer
+def conversion_factor(source: pint.Unit, target: pint.Unit) -> float:
+    """What a value in ``source`` is multiplied by to be in ``target``: exactly 1.0 when the
+    two agree to 1e-12 (``kHz * ms`` and ``1``), so that consistent models keep their numbers
+    bit for bit. Raises :class:`~brainspec.errors.UnitError` when the dimensions differ.
 
-    return UnitsContainer({k: int(v) if float(v).is_integer() else v for k, v in dims.items()})
+    >>> conversion_factor(parse_unit("s"), parse_unit("ms"))
+    1000.0
+    >>> conversion_factor(parse_unit("kHz") * parse_unit("ms"), registry().dimensionless)
+    1.0
+    """
+    if source == target:
+        return 1.0
+    if source.dimensionality != target.dimensionality:
+        raise UnitError(f"{unit_text(source)} cannot be converted to {unit_text(target)}")
+    factor = float(registry().Quantity(1.0, source).to(target).magnitude)
+    return 1.0 if abs(factor - 1.0) <= 1e-12 else factor
+
+
+@dataclass(frozen=True)
+class Scaled:
+    """An expression with its unit (``None``: unknown) and the conversions made inside it.
+
+    ``expr`` is the expression with a factor on every term whose unit had another scale than
+    its neighbours' (``tau`` in s beside a rate in 1/ms); it is the very object given when
+    nothing was converted. ``conversions`` describes each factor.
+    """
+
+    expr: sympy.Basic
+    unit: pint.Unit | None
+    conversions: tuple[str, ...] = ()
 
 
 def _polymorphic(e: sympy.Basic) -> bool:
-    """0 and ±oo agree with any dimension (``x > 0``, ``Piecewise((0, c), (v, True))``)."""
+    """0 and ±oo agree with any unit (``x > 0``, ``Piecewise((0, c), (v, True))``)."""
     return bool(e.is_Number and (e == 0 or e.is_infinite))
 
 
-def dimension_of(
+def unit_of(
     expr: sympy.Basic,
     units: Mapping[str, Any],
     *,
-    functions_dims: Mapping[str, Callable[[list], Any]] | None = None,
-) -> UnitsContainer | None:
-    """Physical dimension of a sympy expression, or ``None`` when a unit it needs is unknown.
+    target: pint.Unit | str | None = None,
+    functions: Mapping[str, tuple[tuple[sympy.Symbol, ...], sympy.Basic]] | None = None,
+) -> Scaled:
+    """The unit of a sympy expression, with the expression converted to consistent scales.
 
-    ``units`` maps symbol names to unit strings, pint Units or dimensionalities (``None`` or
-    absent: unknown). Terms of a sum, branches of a Piecewise, arguments of Min/Max/Mod/atan2 and
-    the two sides of a relational must agree (literal ``0`` and ``oo`` agree with anything);
-    ``exp``, ``log``, trigonometric and other known functions need dimensionless arguments;
-    ``Abs``, ``floor``, ``ceiling`` keep the dimension; ``sign`` and ``Heaviside`` take any
-    argument and are dimensionless. A user function ``f(...)`` uses
-    ``functions_dims['f'](list_of_argument_dims)`` (which may return a unit string), else its
-    dimension is unknown. Raises :class:`~brainspec.errors.UnitError` on a disagreement.
+    ``units`` maps symbol names to unit strings or pint Units (``None`` or absent: unknown).
+    Terms of a sum, branches of a Piecewise, arguments of Min/Max/Mod/atan2 and the two sides
+    of a relational must have one dimension: a term of another scale is multiplied by the
+    factor that converts it (to ``target`` when given, else to the first term's unit); literal
+    0 and ``oo`` agree with anything. ``exp``, ``log``, trigonometric and other known functions
+    take dimensionless arguments (converted: ``exp(t/tau)`` with t in ms and tau in s is
+    ``exp(0.001*t/tau)``); ``Abs``, ``floor``, ``ceiling`` keep the unit; ``sign`` and
+    ``Heaviside`` take any argument. A user function in ``functions`` (``name -> (arguments,
+    body)``) has the unit of its body for the units of its arguments; a call whose body needs a
+    conversion for them is replaced by the converted body. With ``target`` the whole expression
+    is converted to it. An unknown unit anywhere makes the result's unit unknown, never guessed.
+    Raises :class:`~brainspec.errors.UnitError`, in the units the user wrote, when dimensions
+    disagree.
 
     Examples
     --------
     >>> k, x, m = sympy.symbols("k x m")
     >>> units = {"k": "N_per_m", "x": "m", "m": "kg"}
-    >>> print(dimension_of(-k * x / m, units))
-    [length] / [time] ** 2
-    >>> print(dimension_of(x + k, units))
+    >>> unit_text(unit_of(-k * x / m, units).unit)
+    'N/kg'
+    >>> unit_of(x + k, units)
     Traceback (most recent call last):
     ...
-    brainspec.errors.UnitError: terms of 'k + x' disagree: [mass] / [time] ** 2 ('k') vs ...
-    >>> dimension_of(x + sympy.Symbol("q"), units) is None
-    True
+    brainspec.errors.UnitError: terms of 'k + x' disagree: N/m ('k') vs m ('x')
+      hint: every term of a sum or branch of a Piecewise needs the same unit
+    >>> v, tau = sympy.symbols("v tau")
+    >>> unit_of(-v / tau, {"v": "mV", "tau": "s"}, target="mV/ms").expr
+    0.001*(-v/tau)
     """
-    from pint.util import UnitsContainer
+    return _UnitWalker(units, functions or {}).run(sympy.sympify(expr), _as_unit(target))
 
-    dimless = UnitsContainer()
-    known: dict[str, UnitsContainer | None] = {}
-    user = functions_dims or {}
 
-    def symbol(name: str) -> UnitsContainer | None:
-        if name not in known:
-            known[name] = _dims(units.get(name), f"symbol {name!r}")
-        return known[name]
+def _as_unit(unit: Any) -> pint.Unit | None:
+    if unit is None or not isinstance(unit, str):
+        return unit
+    return parse_unit(unit)
 
-    def dimless_arg(arg: sympy.Basic, dims: UnitsContainer | None, e: sympy.Basic) -> None:
-        if dims is not None and dims != dimless:
+
+class _UnitWalker:
+    """One walk of :func:`unit_of` (the symbols' units parsed once, conversions collected)."""
+
+    def __init__(self, units: Mapping[str, Any], functions: Mapping[str, tuple]):
+        self.units = units
+        self.functions = functions
+        self.known: dict[str, pint.Unit | None] = {}
+        self.conversions: list[str] = []
+        self.one = registry().dimensionless
+
+    def run(self, expr: sympy.Basic, target: pint.Unit | None) -> Scaled:
+        if target is not None and not _polymorphic(expr):
+            e, u = self.walk(expr, target)
+            e = self.convert(e, u, target)
+            return Scaled(e, target if u is not None else None, tuple(self.conversions))
+        e, u = self.walk(expr)
+        return Scaled(e, u, tuple(self.conversions))
+
+    # -- conversions -------------------------------------------------------------------------
+    def convert(self, e: sympy.Basic, unit: pint.Unit | None, target: pint.Unit) -> sympy.Basic:
+        """``e`` (in ``unit``) times the factor that puts it in ``target``."""
+        if unit is None or _polymorphic(e):
+            return e
+        try:
+            factor = conversion_factor(unit, target)
+        except UnitError:
+            raise UnitError(f"'{e}' is in {unit_text(unit)}, not in {unit_text(target)}") from None
+        if factor == 1.0:
+            return e
+        self.conversions.append(
+            f"'{e}' converted from {unit_text(unit)} to {unit_text(target)} (x {factor:g})"
+        )
+        return sympy.Mul(sympy.Float(factor), e, evaluate=False)
+
+    def dimensionless(self, arg: sympy.Basic, e: sympy.Basic) -> sympy.Basic:
+        new, unit = self.walk(arg)
+        if unit is not None and unit.dimensionality != self.one.dimensionality:
             raise UnitError(
                 f"the argument of {type(e).__name__} in '{e}' must be dimensionless, "
-                f"but '{arg}' has {dims}",
+                f"but '{arg}' is in {unit_text(unit)}",
                 hint="divide by a reference value of the same unit, e.g. exp(x / x0)",
             )
+        return self.convert(new, unit, self.one)
 
-    def same(args: Iterable[sympy.Basic], e: sympy.Basic) -> UnitsContainer | None:
-        args = list(args)
-        found = [(a, d) for a in args if not _polymorphic(a) for d in [walk(a)] if d is not None]
-        for a, d in found[1:]:
-            if d != found[0][1]:
-                a0, d0 = found[0]
+    def same(self, args, e, target=None) -> tuple[list[sympy.Basic], pint.Unit | None]:
+        """The arguments converted to one unit (``target`` or the first known one's)."""
+        walked = [self.walk(a, target) if not _polymorphic(a) else (a, None) for a in args]
+        known = [(a, n, u) for a, (n, u) in zip(args, walked, strict=True) if u is not None]
+        reference = target if target is not None else (known[0][2] if known else None)
+        out = []
+        for a, (new, unit) in zip(args, walked, strict=True):
+            if unit is not None and unit.dimensionality != reference.dimensionality:
+                first = known[0] if target is None else (None, None, target)
+                shown = f" ('{first[0]}')" if first[0] is not None else ""
                 raise UnitError(
-                    f"terms of '{e}' disagree: {d0} ('{a0}') vs {d} ('{a}')",
+                    f"terms of '{e}' disagree: {unit_text(reference)}{shown} "
+                    f"vs {unit_text(unit)} ('{a}')",
                     hint="every term of a sum or branch of a Piecewise needs the same unit",
                 )
-        if len(found) < sum(not _polymorphic(a) for a in args):
-            return None
-        return found[0][1] if found else dimless
+            out.append(self.convert(new, unit, reference) if unit is not None else new)
+        complete = len(known) == sum(not _polymorphic(a) for a in args)
+        if not complete:
+            return out, None
+        return out, reference if known else self.one
 
-    def condition(c: sympy.Basic) -> None:
+    # -- the walk ----------------------------------------------------------------------------
+    def symbol(self, name: str) -> pint.Unit | None:
+        if name not in self.known:
+            unit = self.units.get(name)
+            self.known[name] = parse_unit(unit, where=f"symbol {name!r}") if isinstance(
+                unit, str
+            ) else unit  # fmt: skip
+        return self.known[name]
+
+    def rebuilt(self, e: sympy.Basic, args: list[sympy.Basic]) -> sympy.Basic:
+        """``e`` itself when no argument changed, else ``e`` with the new arguments."""
+        if all(a is b for a, b in zip(args, e.args, strict=True)):
+            return e
+        return e.func(*args)
+
+    def condition(self, c: sympy.Basic) -> sympy.Basic:
         if isinstance(c, sympy.core.relational.Relational):
-            same(c.args, c)
-        elif isinstance(c, Boolean):  # And, Or, Not, ...; atoms and symbols have no args
-            for a in c.args:
-                condition(a)
+            args, _ = self.same(c.args, c)
+            return self.rebuilt(c, args)
+        if isinstance(c, Boolean) and c.args:  # And, Or, Not, ...
+            return self.rebuilt(c, [self.condition(a) for a in c.args])
+        return c
 
-    def power(base: sympy.Basic, ex: sympy.Basic, e: sympy.Basic) -> UnitsContainer | None:
-        db = walk(base)
+    def power(self, e: sympy.Pow) -> tuple[sympy.Basic, pint.Unit | None]:
+        base, ex = e.args
         if not ex.is_Number:
-            dimless_arg(base, db, e)
-            dimless_arg(ex, walk(ex), e)
-            return dimless
-        if db is None or db == dimless:
-            return db
+            return self.rebuilt(
+                e, [self.dimensionless(base, e), self.dimensionless(ex, e)]
+            ), self.one
+        new, unit = self.walk(base)
+        if unit is None or unit.dimensionality == self.one.dimensionality:
+            if unit is not None:
+                new = self.convert(new, unit, self.one)
+            return self.rebuilt(e, [new, ex]), None if unit is None else self.one
         if ex.is_Rational:
             p = Fraction(int(ex.p), int(ex.q))
         else:
             p = Fraction(float(ex)).limit_denominator(1000)
             if abs(float(p) - float(ex)) > 1e-12:
-                raise UnitError(f"'{e}': a power {ex} of a quantity with dimension {db}")
-        return _norm(db ** (int(p) if p.denominator == 1 else float(p)))
+                raise UnitError(f"'{e}': a power {ex} of a quantity in {unit_text(unit)}")
+        return self.rebuilt(e, [new, ex]), unit ** (int(p) if p.denominator == 1 else float(p))
 
-    def walk(e: sympy.Basic) -> UnitsContainer | None:
+    def call(self, e: AppliedUndef) -> tuple[sympy.Basic, pint.Unit | None]:
+        name = type(e).__name__
+        walked = [self.walk(a) for a in e.args]
+        args = [n for n, _ in walked]
+        arg_units = [u for _, u in walked]
+        if name == "dot":  # a mode-weighted sum: the product of its arguments' units
+            unit = None if None in arg_units else arg_units[0] * arg_units[1]
+            return self.rebuilt(e, args), unit
+        if name == "mode_sum":
+            return self.rebuilt(e, args), arg_units[0]
+        if name not in self.functions:
+            return self.rebuilt(e, args), None
+        params, body = self.functions[name]
+        local = dict(self.units) | {p.name: u for p, u in zip(params, arg_units, strict=True)}
+        inner = _UnitWalker(local, self.functions)
+        new_body, unit = inner.walk(body)
+        if not inner.conversions:
+            return self.rebuilt(e, args), unit
+        self.conversions += [f"in {name}: {c}" for c in inner.conversions]
+        return new_body.xreplace(dict(zip(params, args, strict=True))), unit
+
+    def walk(self, e: sympy.Basic, target=None) -> tuple[sympy.Basic, pint.Unit | None]:
         if isinstance(e, sympy.Symbol):
-            return symbol(e.name)
+            return e, self.symbol(e.name)
         if e.is_Number or isinstance(e, sympy.NumberSymbol | BooleanAtom) or e is sympy.I:
-            return dimless
+            return e, self.one
         if isinstance(e, sympy.Add | sympy.Min | sympy.Max | sympy.Mod):
-            return same(e.args, e)
+            args, unit = self.same(e.args, e, target)
+            return self.rebuilt(e, args), unit
         if isinstance(e, sympy.Mul):
-            parts = [walk(a) for a in e.args]
-            if any(d is None for d in parts):
-                return None
-            return _norm(functools.reduce(lambda a, b: a * b, parts, dimless))
+            walked = [self.walk(a) for a in e.args]
+            units = [u for _, u in walked]
+            unit = None if None in units else functools.reduce(lambda a, b: a * b, units)
+            return self.rebuilt(e, [n for n, _ in walked]), unit
         if isinstance(e, sympy.Pow):
-            return power(*e.args, e)
+            return self.power(e)
         if isinstance(e, sympy.Piecewise):
-            for _, c in e.args:
-                condition(c)
-            return same([branch for branch, _ in e.args], e)
+            conditions = [self.condition(c) for _, c in e.args]
+            branches, unit = self.same([b for b, _ in e.args], e, target)
+            pairs = [sympy.Tuple(b, c) for b, c in zip(branches, conditions, strict=True)]
+            if all(p == q for p, q in zip(pairs, e.args, strict=True)):
+                return e, unit
+            return sympy.Piecewise(*pairs), unit
         if isinstance(e, sympy.core.relational.Relational | Boolean):
-            condition(e)
-            return dimless
+            return self.condition(e), self.one
         if isinstance(e, sympy.Derivative):
-            d = walk(e.expr)
-            for v, n in e.variable_count:
-                dv = walk(v)
-                d = None if d is None or dv is None else _norm(d / dv ** int(n))
-            return d
+            new, unit = self.walk(e.expr)
+            for var, n in e.variable_count:
+                var_unit = self.walk(var)[1]
+                unit = None if unit is None or var_unit is None else unit / var_unit ** int(n)
+            return e, unit
         if isinstance(e, AppliedUndef):
-            arg_dims = [walk(a) for a in e.args]
-            rule = user.get(type(e).__name__)
-            out = None if rule is None else rule(arg_dims)
-            if out is None or isinstance(out, UnitsContainer):
-                return out
-            return _dims(out, f"function {type(e).__name__!r}")
+            return self.call(e)
         if isinstance(e, _KEEP):
-            return walk(e.args[0])
+            new, unit = self.walk(e.args[0])
+            return self.rebuilt(e, [new, *e.args[1:]]), unit
         if isinstance(e, sympy.sign | sympy.Heaviside | sympy.arg):
-            for a in e.args[1:]:
-                dimless_arg(a, walk(a), e)
-            walk(e.args[0])
-            return dimless
+            rest = [self.dimensionless(a, e) for a in e.args[1:]]
+            return self.rebuilt(e, [self.walk(e.args[0])[0], *rest]), self.one
         if isinstance(e, sympy.atan2):
-            same(e.args, e)
-            return dimless
+            args, _ = self.same(e.args, e)
+            return self.rebuilt(e, args), self.one
         if isinstance(e, sympy.DiracDelta):
-            d = walk(e.args[0])
-            return None if d is None else _norm(dimless / d)
+            new, unit = self.walk(e.args[0])
+            return self.rebuilt(e, [new, *e.args[1:]]), None if unit is None else 1 / unit
         if isinstance(e, sympy.Function):
-            for a in e.args:
-                dimless_arg(a, walk(a), e)
-            return dimless
-        return None  # an expression kind we do not know: unknown, not guessed
-
-    return walk(sympy.sympify(expr))
-
-
-def per_time(unit_text: str | None, *, where: str = "") -> UnitsContainer | None:
-    """Dimension of a unit divided by ``[time]`` (what ``d x/dt`` has); ``None`` if no unit.
-
-    Examples
-    --------
-    >>> print(per_time("m_per_s"))
-    [length] / [time] ** 2
-    >>> per_time(None) is None
-    True
-    """
-    from pint.util import UnitsContainer
-
-    dims = _dims(unit_text, where)
-    return None if dims is None else _norm(dims / UnitsContainer({"[time]": 1}))
-
-
-def check_dimensions(
-    expr: sympy.Basic,
-    units: Mapping[str, Any],
-    expected: UnitsContainer | str | None,
-    *,
-    where: str,
-    lhs: str = "the left-hand side",
-    functions_dims: Mapping[str, Callable[[list], Any]] | None = None,
-) -> str | None:
-    """A problem message when ``expr`` does not have dimension ``expected``, else ``None``.
-
-    ``expected`` is a dimensionality (e.g. from :func:`per_time`) or a unit string. ``None``, an
-    unknown dimension of ``expr`` or a literal 0 ``expr`` skips the check. Disagreements inside
-    ``expr`` (a sum of a length and a time, ``exp`` of a length) become the message, not an error.
-
-    Examples
-    --------
-    >>> v, x, tau = sympy.symbols("v x tau")
-    >>> units = {"v": "m_per_s", "x": "m", "tau": "s"}
-    >>> print(check_dimensions(v / tau, units, per_time("m_per_s"), where="state variable 'v'"))
-    None
-    >>> print(check_dimensions(v, units, per_time("m_per_s"), where="state variable 'v'",
-    ...                        lhs="d v/dt"))  # doctest: +NORMALIZE_WHITESPACE
-    state variable 'v': rhs has dimension [length] / [time] but d v/dt must have
-    [length] / [time] ** 2 (is a division by a time constant missing?)
-    """
-    from pint.util import UnitsContainer
-
-    if isinstance(expected, str):
-        expected = _dims(expected, where)
-    if expected is None:
-        return None
-    expr = sympy.sympify(expr)
-    if _polymorphic(expr):  # d x/dt = 0 suits any unit
-        return None
-    try:
-        got = dimension_of(expr, units, functions_dims=functions_dims)
-    except UnitError as err:
-        return f"{where}: {err.message}" + (f" ({err.hint})" if err.hint else "")
-    if got is None or got == expected:
-        return None
-    msg = f"{where}: rhs has dimension {got} but {lhs} must have {expected}"
-    if _norm(got / UnitsContainer({"[time]": 1})) == expected:
-        msg += " (is a division by a time constant missing?)"
-    return msg
+            return self.rebuilt(e, [self.dimensionless(a, e) for a in e.args]), self.one
+        return e, None  # an expression kind we do not know: unknown, not guessed

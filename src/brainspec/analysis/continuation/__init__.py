@@ -13,8 +13,10 @@ The methods, module by module:
 - :mod:`~.arclength`: pseudo-arclength continuation (Keller) with Newton correction, step
   control, and the location of test functions' zeros (Brent);
 - :mod:`~.equilibria`: equilibrium branches, folds, Hopf points, branch points and switching;
+- :mod:`~.lyapunov`: the first Lyapunov coefficient of Hopf points (super- or subcritical);
 - :mod:`~.cycles`: periodic orbits by orthogonal collocation, Floquet multipliers, folds of
-  cycles, period doubling, tori;
+  cycles, period doubling, tori; :mod:`~.start`: the cycle a time integration settles on;
+  :mod:`~.ends`: how a family of cycles ends (a Hopf point, a SNIC, a homoclinic orbit);
 - :mod:`~.codim2`: fold and Hopf curves in two parameters (cusp, Bogdanov–Takens);
 - :mod:`~.result`: the result (its bifurcation diagram is :mod:`brainspec.plot.continuation`).
 
@@ -33,9 +35,13 @@ Examples
 >>> [h] = res.special("hopf")
 >>> round(h.parameters["mu"], 12) + 0.0, round(h.frequency * 2 * math.pi, 12)
 (0.0, 1.0)
+>>> round(h.lyapunov, 12), h.criticality  # dz/dt = (mu + i) z - |z|^2 z: l1 = Re(c)/omega
+(-1.0, 'supercritical')
 >>> cyc = res.cycles[0]
 >>> round(float(cyc.x_max[-1]), 8), round(float(cyc.period[-1]), 8)  # radius sqrt(mu), 2 pi
 (0.5, 6.28318531)
+>>> cyc.attrs["end_labels"]  # born at the Hopf point, ends at the interval's end
+'hopf; interval'
 """
 
 from brainspec.analysis.continuation.result import LABELS, ContinuationResult, SpecialPoint

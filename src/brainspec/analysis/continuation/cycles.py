@@ -22,9 +22,13 @@ trusted (the trivial one within ``TRIVIAL_TOL`` of 1, none above ``MAX_MULTIPLIE
 homoclinic orbit the product of transfer matrices loses them).
 
 A family starts at a Hopf point ``(x_H, p_H, ω)`` from ``x_H + ε Re(q e^{2πiτ})`` (``q`` the
-critical eigenvector) with period ``2π/ω``, and stops at the ends of the parameter interval,
-when its period grows beyond ``MAX_PERIOD`` times the Hopf period (a homoclinic orbit near),
-or when it shrinks back to an equilibrium (another Hopf point).
+critical eigenvector) with period ``2π/ω`` (:func:`cycle_family`), or from a periodic orbit
+(one a time integration settled on: :func:`orbit_family`, continued in both directions), and
+stops at the ends of the parameter interval, when its period grows beyond ``MAX_PERIOD`` times
+the period it started with (a homoclinic orbit or a saddle-node on the cycle near: see
+:mod:`~brainspec.analysis.continuation.ends`), or when it shrinks back to an equilibrium (a
+Hopf point: below half the first amplitude for a family born at a Hopf point, below
+``SHRINK`` times the largest amplitude for one started from an orbit).
 
 Examples
 --------
@@ -34,6 +38,7 @@ Examples
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -42,7 +47,7 @@ from scipy import sparse
 from brainspec.analysis.continuation.arclength import correct, initial_tangent, signed_min, trace
 from brainspec.analysis.continuation.result import ORBIT_POINTS
 
-__all__ = ["CycleCurve", "collocation_matrices", "cycle_family"]
+__all__ = ["CycleCurve", "collocation_matrices", "cycle_family", "orbit_family"]
 
 #: mesh intervals and polynomial degree of the collocation
 INTERVALS, DEGREE = 40, 4
@@ -53,8 +58,13 @@ FINE = 8
 #: multipliers are trusted while the trivial one is within TRIVIAL_TOL of 1 and none exceeds
 #: MAX_MULTIPLIER; a located period doubling or torus needs its multiplier(s) within CONFIRM_TOL
 TRIVIAL_TOL, MAX_MULTIPLIER, CONFIRM_TOL = 1e-3, 1e8, 1e-4
+#: a located fold of cycles needs a nontrivial multiplier within FOLD_TOL of +1
+FOLD_TOL = 1e-2
 #: the mesh is adapted every ADAPT steps; the error density is floored at FLOOR times its top
 ADAPT, FLOOR = 3, 0.05
+#: a family started from an orbit has shrunk to an equilibrium below SHRINK times its largest
+#: amplitude
+SHRINK = 0.02
 
 
 def collocation_matrices(m: int):
@@ -124,6 +134,9 @@ class CycleCurve:
         )
         self.shape = (size + 1, size + 2)
         self.first = None
+        self.largest = 0.0
+        #: born at a Hopf point (T0 its period), or started from an orbit of period T0
+        self.from_hopf = True
 
     # -- the orbit --------------------------------------------------------------------------
     def params(self, u):
@@ -224,6 +237,11 @@ class CycleCurve:
 
     def confirm(self, kind, u, t, info):
         rest = info["multipliers"][1:]
+        if kind == "fold_of_cycles" and rest.size:
+            # a turn of the parameter with no multiplier near +1 is not a fold of cycles (the
+            # period growing towards a homoclinic orbit turns it back and forth by rounding)
+            if np.min(np.abs(rest - 1.0)) > FOLD_TOL:
+                return None
         if kind == "period_doubling":
             real = rest[np.abs(rest.imag) <= 1e-6]
             if not real.size or np.min(np.abs(real + 1.0)) > CONFIRM_TOL:
@@ -269,15 +287,19 @@ class CycleCurve:
 
     def stop(self, u, t, info):
         if u[-2] > MAX_PERIOD * self.T0:
+            where = "at the Hopf point" if self.from_hopf else "of the first orbit"
             return (
-                f"the period grew beyond {MAX_PERIOD:g} times the period at the Hopf point "
+                f"the period grew beyond {MAX_PERIOD:g} times the period {where} "
                 "(a homoclinic orbit near?)"
             )
         size = float(np.max(info["max"] - info["min"]))
+        self.largest = max(self.largest, size)
         if self.first is None:
             self.first = size
-        elif size < 0.5 * self.first:
+        elif self.from_hopf and size < 0.5 * self.first:
             return "the cycles shrank to an equilibrium (another Hopf point)"
+        elif not self.from_hopf and size < SHRINK * self.largest:
+            return "the cycles shrank to an equilibrium (a Hopf point)"
         return None
 
     # -- the start --------------------------------------------------------------------------
@@ -318,3 +340,36 @@ def cycle_family(system, hopf_x, hopf_p, bounds, opts, k: int = 0, **mesh):
     t0 = initial_tangent(curve, first, direction)
     result = trace(curve, first, t0, opts, +1)
     return curve, result.points, result.reason
+
+
+def orbit_family(system, orbit, period: float, p, bounds, opts, k: int = 0, **mesh):
+    """``(curve, points, reasons, start)``: the family of cycles through a periodic orbit of
+    ``period`` at parameters ``p`` (``orbit(tau)``: the states at normalised times ``tau``,
+    ``(len(tau), n)``), in both directions of the parameter; ``points`` are ordered along the
+    family, ``points[start]`` is the orbit given (corrected onto the collocation), ``reasons``
+    say why each end ended. None when the orbit does not converge.
+
+    The orbit is corrected at fixed parameter (Newton on the collocation equations), the mesh
+    adapted to it once and the orbit corrected again before the family is traced.
+    """
+    curve = CycleCurve(system, p, bounds, period, k, **mesh)
+    curve.from_hopf = False
+    u0 = np.concatenate([np.asarray(orbit(curve.times()), float).ravel(), [period, p[k]]])
+    along_p = np.zeros(u0.size)
+    along_p[-1] = 1.0  # the correction keeps the parameter
+    curve.set_reference(u0)
+    first, _, _ = correct(curve, u0, along_p, max_iter=30)
+    if first is None:
+        return None
+    first, _ = curve.adapt(first, along_p)
+    curve.set_reference(first)
+    first, _, _ = correct(curve, first, along_p, max_iter=30)
+    if first is None:
+        return None
+    curve.set_reference(first)
+    t0 = initial_tangent(curve, first, along_p)
+    start_curve = copy.deepcopy(curve)
+    forward = trace(curve, first, t0, opts, +1)
+    backward = trace(start_curve, first, t0, opts, -1)
+    points = [*reversed(backward.points), *forward.points[1:]]
+    return curve, points, [backward.reason, forward.reason], len(backward.points) - 1

@@ -11,7 +11,11 @@ with ``attrs["kind"]``:
   extremes), ``orbit`` (``(point, phase, variable)``: one period at equally spaced phases),
   the Floquet ``multipliers`` (trivial first), ``stability`` (``"stable"`` when every
   nontrivial multiplier is inside the unit circle, else ``"unstable"``; the first point is
-  the Hopf point, ``"non-hyperbolic"``) and ``label``.
+  the Hopf point, ``"non-hyperbolic"``), ``label``, ``attrs["ends"]`` (why each end ended)
+  and ``attrs["end_labels"]`` (what the family ends in at its first and last point:
+  ``"hopf"``, ``"snic"``, ``"homoclinic"``, ``"interval"``, ...; see
+  :mod:`brainspec.analysis.continuation.ends`). A family born at a Hopf point starts with
+  it; one started from a time integration's orbit runs both ways from that orbit.
 
 Codimension-2 curves (``attrs["kind"]`` ``"fold_curve"`` or ``"hopf_curve"``) are in
 :attr:`ContinuationResult.curves`, with both parameters, the states and, on Hopf curves, the
@@ -79,6 +83,11 @@ class SpecialPoint:
         For points on equilibria.
     on
         ``"equilibrium"``, ``"cycle"``, ``"fold_curve"`` or ``"hopf_curve"``.
+    lyapunov, criticality
+        At a Hopf point of an equilibrium branch, the first Lyapunov coefficient ``l1``
+        (:mod:`~brainspec.analysis.continuation.lyapunov`: normalised so that the normal form
+        ``dz/dt = (μ + iω) z + c |z|² z`` has ``l1 = Re(c) / ω``) and ``"supercritical"``
+        (``l1 < 0``), ``"subcritical"`` (``l1 > 0``) or ``"degenerate"``.
     """
 
     kind: str
@@ -91,6 +100,8 @@ class SpecialPoint:
     eigenvalues: np.ndarray | None = field(default=None, repr=False)
     multipliers: np.ndarray | None = field(default=None, repr=False)
     on: str = "equilibrium"
+    lyapunov: float | None = None
+    criticality: str | None = None
 
     @property
     def label(self) -> str:
@@ -101,6 +112,8 @@ class SpecialPoint:
         where = ", ".join(f"{k}={v:.6g}" for k, v in self.parameters.items())
         extra = f", frequency={self.frequency:.6g}" if self.frequency is not None else ""
         extra += f", period={self.period:.6g}" if self.period is not None else ""
+        if self.lyapunov is not None:
+            extra += f", l1={self.lyapunov:.6g}, {self.criticality}"
         return f"SpecialPoint({self.kind} ({self.label}) at {where}{extra})"
 
 
@@ -139,7 +152,10 @@ def equilibrium_dataset(system, parameter, points, reasons, number, fixed) -> xr
 
 
 def cycle_points(curve, points, hopf_x, hopf_p, k: int):
-    """Per-point arrays of a cycle family, the Hopf point (zero amplitude) first."""
+    """Per-point arrays of a cycle family, the Hopf point (zero amplitude) first (none when
+    ``hopf_x`` is None: a family started from an orbit)."""
+    if hopf_x is None:
+        return [_cycle_row(p) for p in points]
     lam = np.linalg.eigvals(curve.system.jac(hopf_x, hopf_p))
     start = {
         "parameter": hopf_p[k],
@@ -150,24 +166,24 @@ def cycle_points(curve, points, hopf_x, hopf_p, k: int):
         "multipliers": np.exp(lam * curve.T0),
         "label": "hopf",
     }
-    rows = [start]
-    for p in points:
-        rows.append(
-            {
-                "parameter": p.u[-1],
-                "period": p.u[-2],
-                "max": p.info["max"],
-                "min": p.info["min"],
-                "orbit": p.info["orbit"],
-                "multipliers": p.info["multipliers"],
-                "label": p.label if p.label in LABELS else "",
-            }
-        )
-    return rows
+    return [start, *(_cycle_row(p) for p in points)]
 
 
-def cycle_dataset(system, parameter, rows, reason, number, fixed) -> xr.Dataset:
-    """The Dataset of a family of cycles (see the module docstring)."""
+def _cycle_row(p) -> dict:
+    return {
+        "parameter": p.u[-1],
+        "period": p.u[-2],
+        "max": p.info["max"],
+        "min": p.info["min"],
+        "orbit": p.info["orbit"],
+        "multipliers": p.info["multipliers"],
+        "label": p.label if p.label in LABELS else "",
+    }
+
+
+def cycle_dataset(system, parameter, rows, reason, number, fixed, ends=None) -> xr.Dataset:
+    """The Dataset of a family of cycles (see the module docstring); ``ends``: the labels of
+    its first and last point (:mod:`~brainspec.analysis.continuation.ends`)."""
     mu = np.array([r["multipliers"] for r in rows])
     stable = np.all(np.abs(mu[:, 1:]) < 1 - STABLE_TOL, axis=1)
     data = {
@@ -180,7 +196,8 @@ def cycle_dataset(system, parameter, rows, reason, number, fixed) -> xr.Dataset:
     data["orbit"] = (("point", "phase", "variable"), np.array([r["orbit"] for r in rows]))
     data["multipliers"] = (("point", "multiplier"), mu)
     stability = np.where(stable, "stable", "unstable").astype(object)
-    stability[0] = "non-hyperbolic"  # the Hopf point: a cycle of zero amplitude
+    if rows[0]["label"] == "hopf":
+        stability[0] = "non-hyperbolic"  # the Hopf point: a cycle of zero amplitude
     data["stability"] = ("point", stability)
     data["label"] = ("point", np.array([r["label"] for r in rows], dtype=object))
     coords = {
@@ -189,6 +206,8 @@ def cycle_dataset(system, parameter, rows, reason, number, fixed) -> xr.Dataset:
         "variable": _variables(system),
     }
     attrs = {"kind": "cycle", "parameter": parameter, "branch": number, "ends": reason}
+    if ends is not None:
+        attrs["end_labels"] = "; ".join(ends)
     attrs.update({f"fixed_{k}": v for k, v in fixed.items()})
     return xr.Dataset(data, coords=coords, attrs=attrs)
 

@@ -106,6 +106,9 @@ class System:
     free_rows: tuple = field(repr=False)
     coupling: object = field(default=None, repr=False)
     n_inputs: int = 0
+    #: ``(key, rhs, states, parameters, inputs)``: one node's field in sympy (derived
+    #: parameters inlined), for higher derivatives (:mod:`~.lyapunov`)
+    symbolic: tuple | None = field(default=None, repr=False)
 
     @property
     def dim(self) -> int:
@@ -248,7 +251,7 @@ def build_system(experiment, spec) -> System:
         if len(_COMPILED) >= 32:
             _COMPILED.pop(next(iter(_COMPILED)))
         _COMPILED[key] = _compile(prog, rows)
-    node_f, node_j, node_ju, node_fp = _COMPILED[key]
+    node_f, node_j, node_ju, node_fp, symbolic = _COMPILED[key]
     params = _node_values(dynamics, prog.model_parameters, n_nodes)
     p0 = np.array(
         [params[row[1], 0] if row[0] == "model" else coupling.values[row[1]] for row in rows]
@@ -274,6 +277,7 @@ def build_system(experiment, spec) -> System:
         free_rows=tuple(rows),
         coupling=coupling,
         n_inputs=len(prog.coupling_inputs),
+        symbolic=symbolic,
     )
 
 
@@ -282,7 +286,8 @@ _COMPILED: dict = {}
 
 
 def _compile(prog, rows):
-    """``(f, F_x, F_u, [F_p per free parameter])`` of one node, derived parameters inlined."""
+    """``(f, F_x, F_u, [F_p per free parameter], symbolic)`` of one node, derived parameters
+    inlined (``symbolic``: see :attr:`System.symbolic`)."""
     subs: dict = {}
     for name, expr in prog.derived_parameters:
         subs[sympy.Symbol(name)] = expr.xreplace(subs)
@@ -299,4 +304,5 @@ def _compile(prog, rows):
             Compiled(args, jacobian(rhs, [ps[row[1]]])) if row[0] == "model" else None
             for row in rows
         ],
+        (prog.key, tuple(rhs), tuple(xs), tuple(ps), tuple(us)),
     )

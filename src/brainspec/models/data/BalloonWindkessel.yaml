@@ -1,4 +1,5 @@
 name: BalloonWindkessel
+iri: brainspec:BalloonWindkessel
 model_type: phenomenological
 description: >-
   Balloon-Windkessel model of the haemodynamic response (Friston et al. 2000, after Buxton et

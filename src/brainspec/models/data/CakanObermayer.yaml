@@ -1,4 +1,5 @@
 name: CakanObermayer
+iri: brainspec:CakanObermayer
 model_type: neural_mass
 description: >-
   Adaptive linear-nonlinear (aLN) cascade mean field of coupled excitatory (E) and inhibitory

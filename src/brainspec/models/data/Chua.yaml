@@ -1,4 +1,5 @@
 name: Chua
+iri: brainspec:Chua
 model_type: generic
 description: >-
   Chua's circuit in dimensionless form: two capacitor voltages x, y and an inductor current z,

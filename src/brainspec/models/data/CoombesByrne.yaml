@@ -1,4 +1,5 @@
 name: CoombesByrne
+iri: brainspec:CoombesByrne
 model_type: mean_field
 description: >-
   Coombes-Byrne "next generation" neural mass: the exact mean-field of a population of theta
@@ -30,6 +31,7 @@ state_variables:
     equation: Delta/pi + 2*V*r - g*r
     initial_value: 0.5
     domain: {lo: 0.0, hi: 6.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V:
     description: Mean membrane potential.

@@ -1,4 +1,5 @@
 name: CoombesByrne2D
+iri: brainspec:CoombesByrne2D
 model_type: mean_field
 description: >-
   Two-dimensional Coombes-Byrne next generation neural mass: the theta-neuron mean field of
@@ -24,6 +25,7 @@ state_variables:
     equation: Delta/pi + 2*V*r - k*pi*r**2
     initial_value: 0.5
     domain: {lo: 0.0, hi: 2.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V:
     description: Mean membrane potential.

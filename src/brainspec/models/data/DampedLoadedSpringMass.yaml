@@ -1,4 +1,5 @@
 name: DampedLoadedSpringMass
+iri: brainspec:DampedLoadedSpringMass
 model_type: generic
 description: Spring-mass oscillator with damping and a constant load.
 references:

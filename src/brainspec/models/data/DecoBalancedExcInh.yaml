@@ -1,4 +1,5 @@
 name: DecoBalancedExcInh
+iri: brainspec:DecoBalancedExcInh
 model_type: mean_field
 description: >-
   The excitatory-inhibitory reduced Wong-Wang model with a regional gain M_i (Deco et al.
@@ -70,9 +71,11 @@ state_variables:
     equation: -S_e/tau_e + (1 - S_e)*H_e*gamma_e
     initial_value: 0.1
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: 1.0}
     coupling_variable: true
   S_i:
     description: Average inhibitory (GABA) synaptic gating variable.
     equation: -S_i/tau_i + H_i*gamma_i
     initial_value: 0.05
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: 1.0}

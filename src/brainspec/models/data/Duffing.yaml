@@ -1,4 +1,5 @@
 name: Duffing
+iri: brainspec:Duffing
 model_type: generic
 autonomous: false
 description: >-

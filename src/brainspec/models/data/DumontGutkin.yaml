@@ -1,4 +1,5 @@
 name: DumontGutkin
+iri: brainspec:DumontGutkin
 model_type: mean_field
 description: >-
   Dumont-Gutkin mean field of an excitatory and an inhibitory population of quadratic
@@ -36,6 +37,7 @@ state_variables:
     equation: (Delta_e/(pi*tau_e) + 2*V_e*r_e)/tau_e
     initial_value: 0.1
     domain: {lo: 0.0, hi: 2.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V_e:
     description: Mean membrane potential of the excitatory population.
@@ -58,6 +60,7 @@ state_variables:
     equation: (Delta_i/(pi*tau_i) + 2*V_i*r_i)/tau_i
     initial_value: 0.1
     domain: {lo: 0.0, hi: 2.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V_i:
     description: Mean membrane potential of the inhibitory population.

@@ -1,4 +1,5 @@
 name: Epileptor
+iri: brainspec:Epileptor
 model_type: phenomenological
 description: >-
   The Epileptor: a phenomenological model of the onset, time course and offset of epileptic

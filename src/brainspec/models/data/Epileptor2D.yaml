@@ -1,4 +1,5 @@
 name: Epileptor2D
+iri: brainspec:Epileptor2D
 model_type: phenomenological
 description: >-
   Two-dimensional reduction of the Epileptor (TVB's Epileptor2D): the fast subsystem is

@@ -1,4 +1,5 @@
 name: Epileptor3DStefanescuMcDonald
+iri: brainspec:Epileptor3DStefanescuMcDonald
 model_type: neural_mass
 description: >-
   Three-dimensional Epileptor: the first (fast discharge) population of the Epileptor, x1 and

@@ -1,4 +1,5 @@
 name: EpileptorCodim3
+iri: brainspec:EpileptorCodim3
 model_type: phenomenological
 description: >-
   Fast-slow bursters in the unfolding of the degenerate Takens-Bogdanov singularity of

@@ -1,4 +1,5 @@
 name: EpileptorCodim3SlowMod
+iri: brainspec:EpileptorCodim3SlowMod
 model_type: phenomenological
 description: >-
   EpileptorCodim3 with ultra-slow modulation of the path (Saggio et al. 2017): the start and

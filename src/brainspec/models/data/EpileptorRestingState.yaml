@@ -1,4 +1,5 @@
 name: EpileptorRestingState
+iri: brainspec:EpileptorRestingState
 model_type: phenomenological
 description: >-
   The Epileptor extended with a resting-state subsystem (Courtiol et al. 2020): the six

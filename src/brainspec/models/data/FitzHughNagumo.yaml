@@ -1,4 +1,5 @@
 name: FitzHughNagumo
+iri: brainspec:FitzHughNagumo
 model_type: spiking
 description: >-
   FitzHugh-Nagumo model, a two-variable caricature of the Hodgkin-Huxley neuron: a fast

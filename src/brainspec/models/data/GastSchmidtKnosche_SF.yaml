@@ -1,4 +1,5 @@
 name: GastSchmidtKnosche_SF
+iri: brainspec:GastSchmidtKnosche_SF
 model_type: neural_mass
 description: >-
   Gast-Schmidt-Knösche mean field of a network of quadratic integrate-and-fire neurons with
@@ -33,6 +34,7 @@ state_variables:
     equation: (Delta/(pi*tau) + 2*V*r)/tau
     initial_value: 0.5
     domain: {lo: 0.0, hi: 2.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V:
     description: Mean membrane potential.

@@ -1,4 +1,5 @@
 name: Generic2dOscillator
+iri: brainspec:Generic2dOscillator
 model_type: phenomenological
 description: >-
   TVB's generic two-dimensional oscillator: a fast variable V with a cubic nullcline and a

@@ -1,4 +1,5 @@
 name: HenonMap
+iri: brainspec:HenonMap
 model_type: generic
 system_type: discrete
 description: >-

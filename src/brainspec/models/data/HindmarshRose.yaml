@@ -1,4 +1,5 @@
 name: HindmarshRose
+iri: brainspec:HindmarshRose
 model_type: spiking
 description: >-
   Hindmarsh-Rose neuron: a fast two-variable spiking subsystem (membrane potential x and

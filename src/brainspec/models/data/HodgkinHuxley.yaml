@@ -1,4 +1,5 @@
 name: HodgkinHuxley
+iri: brainspec:HodgkinHuxley
 model_type: spiking
 description: >-
   Hodgkin-Huxley model of the squid giant axon: the membrane potential V (mV) with sodium,

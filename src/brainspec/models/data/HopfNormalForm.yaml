@@ -1,4 +1,5 @@
 name: HopfNormalForm
+iri: brainspec:HopfNormalForm
 model_type: phenomenological
 description: >-
   Normal form of the Hopf bifurcation in polar coordinates, dr/dt = r*(mu + l1*r**2),

@@ -1,4 +1,5 @@
 name: Hopfield
+iri: brainspec:Hopfield
 model_type: neural_mass
 description: >-
   Hopfield's continuous (graded-response) neural network node as implemented in TVB: the

@@ -1,4 +1,5 @@
 name: JansenRit
+iri: brainspec:JansenRit
 model_type: neural_mass
 description: >-
   Jansen-Rit neural mass model of a cortical column, as implemented in The Virtual Brain: a
@@ -30,11 +31,13 @@ parameters:
     unit: mV
     domain: {lo: 2.6, hi: 9.75, step: 0.05}
     description: Maximum amplitude of the excitatory postsynaptic potential (EPSP); average synaptic gain.
+    grounding: [GO:0060079]  # excitatory postsynaptic potential
   B:
     value: 22.0
     unit: mV
     domain: {lo: 17.6, hi: 110.0, step: 0.2}
     description: Maximum amplitude of the inhibitory postsynaptic potential (IPSP); average synaptic gain.
+    grounding: [GO:0060080]  # inhibitory postsynaptic potential
   J:
     value: 135.0
     domain: {lo: 65.0, hi: 1350.0, step: 1.0}
@@ -118,6 +121,7 @@ state_variables:
     domain: {lo: -1.0, hi: 1.0}
   y1:
     description: Excitatory postsynaptic potential on the pyramidal cells.
+    grounding: [GO:0060079]  # excitatory postsynaptic potential
     unit: mV
     equation: y4
     initial_value: 0.0
@@ -125,6 +129,7 @@ state_variables:
     coupling_variable: true
   y2:
     description: Inhibitory postsynaptic potential on the pyramidal cells.
+    grounding: [GO:0060080]  # inhibitory postsynaptic potential
     unit: mV
     equation: y5
     initial_value: 0.0

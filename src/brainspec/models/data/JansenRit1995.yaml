@@ -1,4 +1,5 @@
 name: JansenRit1995
+iri: brainspec:JansenRit1995
 model_type: neural_mass
 description: >-
   The original formulation of Jansen and Rit (1995) of their cortical column model: a
@@ -21,8 +22,8 @@ references:
     Lopes da Silva FH, Hoeks A, Smits H, Zetterberg LH (1974) Model of brain rhythmic activity:
     the alpha-rhythm of the thalamus. Kybernetik 15(1):27-37. doi:10.1007/BF00270757
 parameters:
-  A: {value: 3.25, unit: mV, domain: {lo: 2.0, hi: 10.0}, description: "Maximum amplitude of the EPSP."}
-  B: {value: 22.0, unit: mV, domain: {lo: 10.0, hi: 110.0}, description: "Maximum amplitude of the IPSP."}
+  A: {value: 3.25, unit: mV, domain: {lo: 2.0, hi: 10.0}, description: "Maximum amplitude of the EPSP.", grounding: [GO:0060079]}
+  B: {value: 22.0, unit: mV, domain: {lo: 10.0, hi: 110.0}, description: "Maximum amplitude of the IPSP.", grounding: [GO:0060080]}
   a: {value: 0.1, unit: per_ms, domain: {lo: 0.05, hi: 0.15}, description: "Reciprocal of the excitatory time constant (100/s)."}
   b: {value: 0.05, unit: per_ms, domain: {lo: 0.025, hi: 0.075}, description: "Reciprocal of the inhibitory time constant (50/s)."}
   C: {value: 135.0, domain: {lo: 68.0, hi: 1350.0}, description: "Lumped connectivity constant (average number of synapses)."}

@@ -1,4 +1,5 @@
 name: KIonEx
+iri: brainspec:KIonEx
 model_type: mean_field
 description: >-
   KIonEx, the potassium ion-exchange mean field of Bandyopadhyay, Rabuffo et al.: the exact
@@ -97,6 +98,7 @@ state_variables:
       Delta + 2*R_plus*(V - c_plus)*x - J*r*x)
     initial_value: 0.1
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V:
     description: Mean membrane potential.
@@ -106,20 +108,24 @@ state_variables:
       Vdot - R_plus*x**2 + eta + R_minus/pi*c_glob*(E - V))
     initial_value: -70.0
     domain: {lo: -90.0, hi: 10.0}
+    boundaries: {lo: -500.0, hi: .inf}
   n:
     description: Potassium gating variable.
     equation: (n_inf(V) - n)/tau_n
     initial_value: 0.05
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: .inf}
   DKi:
     description: Change of the intracellular potassium concentration.
     unit: mM
     equation: -(gamma/w_i)*(I_K - 2*I_pump)
     initial_value: -5.0
     domain: {lo: -10.0, hi: 0.0}
+    boundaries: {lo: -100.0, hi: .inf}
   Kg:
     description: Potassium buffered by the glia and bath.
     unit: mM
     equation: epsilon*(K_bath - K_o)
     initial_value: -10.0
     domain: {lo: -20.0, hi: -5.0}
+    boundaries: {lo: -100.0, hi: .inf}

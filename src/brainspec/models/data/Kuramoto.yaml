@@ -1,4 +1,5 @@
 name: Kuramoto
+iri: brainspec:Kuramoto
 model_type: phase_oscillator
 description: >-
   Kuramoto phase oscillator: a phase theta advancing at the natural angular frequency omega,

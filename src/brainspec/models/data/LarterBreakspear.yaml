@@ -1,4 +1,5 @@
 name: LarterBreakspear
+iri: brainspec:LarterBreakspear
 model_type: neural_mass
 description: >-
   Larter-Breakspear model of a cortical region: a population of pyramidal cells with mean

@@ -1,4 +1,5 @@
 name: Linear
+iri: brainspec:Linear
 model_type: phenomenological
 description: >-
   A linear node, dx/dt = gamma*x + input: the simplest network node, relaxing at the rate

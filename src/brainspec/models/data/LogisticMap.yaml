@@ -1,4 +1,5 @@
 name: LogisticMap
+iri: brainspec:LogisticMap
 model_type: generic
 system_type: discrete
 description: >-

@@ -1,4 +1,5 @@
 name: Lorenz
+iri: brainspec:Lorenz
 model_type: generic
 description: >-
   Lorenz's three-mode truncation of Rayleigh-Bénard convection: x is the intensity of the

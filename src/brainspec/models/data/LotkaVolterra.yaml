@@ -1,4 +1,5 @@
 name: LotkaVolterra
+iri: brainspec:LotkaVolterra
 model_type: generic
 description: >-
   Lotka-Volterra predator-prey model: prey x grow at rate alpha and are eaten at rate beta*y;

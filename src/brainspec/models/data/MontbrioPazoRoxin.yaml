@@ -1,4 +1,5 @@
 name: MontbrioPazoRoxin
+iri: brainspec:MontbrioPazoRoxin
 model_type: mean_field
 description: >-
   Montbrió-Pazó-Roxin firing-rate equations: the exact macroscopic description, in the limit
@@ -33,6 +34,7 @@ state_variables:
     equation: (Delta/(pi*tau) + 2*V*r)/tau
     initial_value: 0.5
     domain: {lo: 0.0, hi: 2.0}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   V:
     description: Mean membrane potential.

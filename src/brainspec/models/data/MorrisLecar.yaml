@@ -1,4 +1,5 @@
 name: MorrisLecar
+iri: brainspec:MorrisLecar
 model_type: spiking
 description: >-
   Morris-Lecar model of the barnacle giant muscle fibre: the membrane potential V with an

@@ -1,4 +1,5 @@
 name: ReducedSetHindmarshRose
+iri: brainspec:ReducedSetHindmarshRose
 model_type: mean_field
 description: >-
   Stefanescu-Jirsa reduced representation of a globally coupled network of excitatory and

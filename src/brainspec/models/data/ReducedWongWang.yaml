@@ -1,4 +1,5 @@
 name: ReducedWongWang
+iri: brainspec:ReducedWongWang
 model_type: mean_field
 description: >-
   Reduced Wong-Wang model: the dynamic mean-field reduction of a spiking network with NMDA
@@ -49,4 +50,5 @@ state_variables:
     equation: -S/tau_s + (1 - S)*H*gamma
     initial_value: 0.1
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: 1.0}
     coupling_variable: true

@@ -1,4 +1,5 @@
 name: ReducedWongWangExcInh
+iri: brainspec:ReducedWongWangExcInh
 model_type: mean_field
 description: >-
   Reduced Wong-Wang model with an excitatory and an inhibitory population (Deco et al. 2014):
@@ -69,9 +70,11 @@ state_variables:
     equation: -S_e/tau_e + (1 - S_e)*H_e*gamma_e
     initial_value: 0.1
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: 1.0}
     coupling_variable: true
   S_i:
     description: Average inhibitory (GABA) synaptic gating variable.
     equation: -S_i/tau_i + H_i*gamma_i
     initial_value: 0.05
     domain: {lo: 0.0, hi: 1.0}
+    boundaries: {lo: 0.0, hi: 1.0}

@@ -1,4 +1,5 @@
 name: Roessler
+iri: brainspec:Roessler
 model_type: generic
 description: >-
   Rössler's system, a minimal chaotic flow with a single quadratic nonlinearity: the

@@ -1,4 +1,5 @@
 name: SpringMass
+iri: brainspec:SpringMass
 model_type: generic
 description: Undamped spring-mass oscillator in first-order form.
 references:

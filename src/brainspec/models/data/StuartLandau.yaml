@@ -1,4 +1,5 @@
 name: StuartLandau
+iri: brainspec:StuartLandau
 model_type: phenomenological
 description: >-
   Stuart-Landau oscillator, dz/dt = (mu + i*omega)*z - (1 + i*beta)*|z|**2*z, in real

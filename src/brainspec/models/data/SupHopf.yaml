@@ -1,4 +1,5 @@
 name: SupHopf
+iri: brainspec:SupHopf
 model_type: phenomenological
 description: >-
   Normal form of a supercritical Hopf bifurcation (Stuart-Landau oscillator) in Cartesian

@@ -1,4 +1,5 @@
 name: Thomas
+iri: brainspec:Thomas
 model_type: generic
 description: >-
   Thomas' cyclically symmetric attractor, x' = sin(y) - b*x (and cyclic permutations): a

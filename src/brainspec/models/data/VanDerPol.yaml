@@ -1,4 +1,5 @@
 name: VanDerPol
+iri: brainspec:VanDerPol
 model_type: generic
 description: >-
   Van der Pol oscillator, x'' - mu*(1 - x**2)*x' + x = 0, in first-order form: a

@@ -1,4 +1,5 @@
 name: WilsonCowan
+iri: brainspec:WilsonCowan
 model_type: neural_mass
 description: >-
   Wilson-Cowan model of interacting excitatory (E) and inhibitory (I) populations: each

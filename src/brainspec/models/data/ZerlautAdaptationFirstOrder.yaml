@@ -1,4 +1,5 @@
 name: ZerlautAdaptationFirstOrder
+iri: brainspec:ZerlautAdaptationFirstOrder
 model_type: mean_field
 description: >-
   First-order mean field of a network of adaptive exponential integrate-and-fire neurons with
@@ -156,12 +157,14 @@ state_variables:
     equation: (TF_e(fe_e, fi_e, W_e) - E)/T
     initial_value: 0.01
     domain: {lo: 0.001, hi: 0.25}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   I:
     description: Mean firing rate of the inhibitory population (kHz).
     equation: (TF_i(fe_i, fi_i, W_i) - I)/T
     initial_value: 0.02
     domain: {lo: 0.001, hi: 0.25}
+    boundaries: {lo: 0.0, hi: .inf}
     variable_of_interest: false
   W_e:
     description: Mean adaptation current of the excitatory population (pA).

@@ -1,4 +1,5 @@
 name: ZerlautAdaptationSecondOrder
+iri: brainspec:ZerlautAdaptationSecondOrder
 model_type: mean_field
 description: >-
   Second-order mean field of a network of adaptive exponential integrate-and-fire neurons
@@ -161,12 +162,14 @@ state_variables:
     equation: ((TFE(E, I, Ein_e, Iin_e, W_e)) - E + 0.5*C_ee*((TFE(E + df, I, Ein_e, Iin_e, W_e) - 2*(TFE(E, I, Ein_e, Iin_e, W_e)) + TFE(E - df, I, Ein_e, Iin_e, W_e))/(df*1000)**2) + 0.5*C_ei*(((TFE(E + df, I + df, Ein_e, Iin_e, W_e) - TFE(E - df, I + df, Ein_e, Iin_e, W_e))/(2*df*1000) - (TFE(E + df, I - df, Ein_e, Iin_e, W_e) - TFE(E - df, I - df, Ein_e, Iin_e, W_e))/(2*df*1000))/(2*df*1000)) + 0.5*C_ei*(((TFE(E + df, I + df, Ein_e, Iin_e, W_e) - TFE(E + df, I - df, Ein_e, Iin_e, W_e))/(2*df*1000) - (TFE(E - df, I + df, Ein_e, Iin_e, W_e) - TFE(E - df, I - df, Ein_e, Iin_e, W_e))/(2*df*1000))/(2*df*1000)) + 0.5*C_ii*((TFE(E, I + df, Ein_e, Iin_e, W_e) - 2*(TFE(E, I, Ein_e, Iin_e, W_e)) + TFE(E, I - df, Ein_e, Iin_e, W_e))/(df*1000)**2))/T
     initial_value: 0.01
     domain: {lo: 0.001, hi: 0.25}
+    boundaries: {lo: 0.0, hi: .inf}
     coupling_variable: true
   I:
     description: Mean firing rate of the inhibitory population (kHz).
     equation: ((TFI(E, I, Ein_i, Iin_i, W_i)) - I + 0.5*C_ee*((TFI(E + df, I, Ein_i, Iin_i, W_i) - 2*(TFI(E, I, Ein_i, Iin_i, W_i)) + TFI(E - df, I, Ein_i, Iin_i, W_i))/(df*1000)**2) + 0.5*C_ei*(((TFI(E + df, I + df, Ein_i, Iin_i, W_i) - TFI(E - df, I + df, Ein_i, Iin_i, W_i))/(2*df*1000) - (TFI(E + df, I - df, Ein_i, Iin_i, W_i) - TFI(E - df, I - df, Ein_i, Iin_i, W_i))/(2*df*1000))/(2*df*1000)) + 0.5*C_ei*(((TFI(E + df, I + df, Ein_i, Iin_i, W_i) - TFI(E + df, I - df, Ein_i, Iin_i, W_i))/(2*df*1000) - (TFI(E - df, I + df, Ein_i, Iin_i, W_i) - TFI(E - df, I - df, Ein_i, Iin_i, W_i))/(2*df*1000))/(2*df*1000)) + 0.5*C_ii*((TFI(E, I + df, Ein_i, Iin_i, W_i) - 2*(TFI(E, I, Ein_i, Iin_i, W_i)) + TFI(E, I - df, Ein_i, Iin_i, W_i))/(df*1000)**2))/T
     initial_value: 0.02
     domain: {lo: 0.001, hi: 0.25}
+    boundaries: {lo: 0.0, hi: .inf}
     variable_of_interest: false
   C_ee:
     description: Covariance of the excitatory rate with itself.

@@ -1,4 +1,5 @@
 name: ZetterbergJansen
+iri: brainspec:ZetterbergJansen
 model_type: neural_mass
 description: >-
   Zetterberg-Jansen neural mass model of a cortical column with three populations: spiny
