@@ -31,6 +31,7 @@ ORDER = [
     "engine",  # one integration: plan, backend, trace
     "observe", "render", "explore", "analysis",  # what is computed from runs and models
     "datasets",  # empirical data (SC, BOLD, FC) to compare runs with
+    "optimize",  # fitting: searches whose generations run as explorations
     "archive",  # whole results in files (NetCDF groups, Zarr) and back
     "interop",  # other simulators' objects (TVB's) in and out
     "runner",  # a whole experiment
@@ -94,6 +95,7 @@ def test_the_specification_and_result_classes_act_through_the_facade():
         "IntegrationResult": ["plot"],
         "ExplorationResult": ["plot"],
         "ContinuationResult": ["plot"],
+        "OptimizationResult": ["plot"],
         "ExperimentResult": ["save"],
         "ObservationResult": ["plot"],
     }  # fmt: skip

@@ -169,6 +169,13 @@ def _plot_continuation(result, variable=None, ax=None, **options):
     return plot_result(result, variable, ax=ax, **options)
 
 
+@_provides("OptimizationResult.plot")
+def _plot_optimization(result, **options):
+    from brainspec.plot.optimization import plot_optimization
+
+    return plot_optimization(result, **options)
+
+
 # -- running ------------------------------------------------------------------------------------
 @_provides("SimulationExperiment.run")
 def _run(experiment, backend: str = "auto", **options):

@@ -13,6 +13,9 @@ file holds groups (NetCDF groups, or the groups of a Zarr store for a ``.zarr`` 
     /continuations/<name>                    attrs name, parameters, special_points
     /continuations/<name>/branches/<i>       the i-th branch (complex variables split in two)
     /continuations/<name>/curves/<i>         the i-th codimension-2 curve
+    /optimizations/<name>                    the history; attrs name, best, loss,
+                                             best_experiment (YAML)
+    /optimizations/<name>/targets/<target>   the data the target was compared with
 
 Only what the result holds is written (no observations: no ``/observations``), so the root
 alone, as earlier versions wrote it, is still a result. The collections list their names in
@@ -25,7 +28,9 @@ root's (an observation's ``time`` is subsampled), so open a part with
 ``xarray.open_datatree(path, group="observations")``, or all with ``xarray.open_groups``.
 
 The saved ``experiment_yaml`` holds the noise seed the run drew when the experiment set none,
-so that ``load_result(path).experiment.run()`` draws the same noise.
+so that ``load_result(path).experiment.run()`` draws the same noise. An optimisation's
+``best_result`` is not saved: its ``best_experiment`` (saved, with the fit's noise seed) runs
+it again.
 
 Examples
 --------
@@ -60,6 +65,7 @@ from brainspec.results import (
     ExperimentResult,
     ExplorationResult,
     IntegrationResult,
+    OptimizationResult,
     spec_hash,
 )
 
@@ -296,9 +302,18 @@ def _groups(result: ExperimentResult) -> dict[str, xr.Dataset]:
             for k, ds in enumerate(getattr(res, part)):
                 groups[f"{where}/{part}/{k}"] = encode(ds.drop_encoding())
 
+    def optimization(where, name, fit):
+        attrs = {"name": fit.name, "best": fit.best, "loss": float(fit.loss)}
+        if fit.best_experiment is not None:
+            attrs["best_experiment"] = fit.best_experiment.render("yaml")
+        groups[where] = encode(fit.history.drop_encoding().assign_attrs(attrs))
+        targets = {k: xr.DataArray(np.asarray(v)) for k, v in fit.targets.items()}
+        _collection(groups, f"{where}/targets", targets, member_observation)
+
     _collection(groups, "/observations", result.observations, observation)
     _collection(groups, "/explorations", result.explorations, exploration)
     _collection(groups, "/continuations", result.continuations, continuation)
+    _collection(groups, "/optimizations", result.optimizations, optimization)
     return groups
 
 
@@ -449,7 +464,9 @@ def _members(groups: dict, where: str) -> dict[str, str]:
 def _results(groups: dict, experiment) -> dict:
     """The fields of the :class:`ExperimentResult` besides the experiment and integration."""
     from brainspec.analysis.continuation.result import ContinuationResult, SpecialPoint
+    from brainspec.io.yaml import load_spec
     from brainspec.observe.observe import ObservationResult
+    from brainspec.schema import SimulationExperiment
 
     observations = {}
     for name, where in _members(groups, "/observations").items():
@@ -476,7 +493,30 @@ def _results(groups: dict, experiment) -> dict:
             attrs["name"], tuple(attrs["parameters"]), parts["branches"], points,
             parts["curves"], dynamics=experiment.dynamics,
         )  # fmt: skip
-    return dict(observations=observations, explorations=explorations, continuations=continuations)
+    optimizations = {}
+    for name, where in _members(groups, "/optimizations").items():
+        history = decode(groups[where])
+        attrs = dict(history.attrs)
+        history.attrs.clear()
+        best_experiment = None
+        if "best_experiment" in attrs:
+            best_experiment = load_spec(
+                SimulationExperiment, attrs["best_experiment"], name=f"{where} (best_experiment)"
+            )
+        targets = {
+            target: _decode_array(groups[at], "data").values
+            for target, at in _members(groups, f"{where}/targets").items()
+        }
+        optimizations[name] = OptimizationResult(
+            attrs["name"], dict(attrs["best"]), float(attrs["loss"]), history, targets,
+            best_experiment,
+        )  # fmt: skip
+    return dict(
+        observations=observations,
+        explorations=explorations,
+        continuations=continuations,
+        optimizations=optimizations,
+    )
 
 
 def load(path: str | Path) -> ExperimentResult:

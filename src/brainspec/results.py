@@ -37,6 +37,7 @@ __all__ = [
     "ExperimentResult",
     "ExplorationResult",
     "IntegrationResult",
+    "OptimizationResult",
     "load_result",
     "spec_hash",
 ]
@@ -241,8 +242,37 @@ class ExplorationResult:
 
 
 @dataclass
+class OptimizationResult:
+    """One optimisation's result: the ``best`` values found, their ``loss``, the ``history``.
+
+    ``history`` is an :class:`xarray.Dataset` over ``step`` (one per generation): ``loss`` (the
+    generation's best), ``best_loss`` (the best so far), ``target_loss`` (``step, target``: of
+    the generation's best member), ``population_loss`` (``step, member``), ``mean`` (``step,
+    parameter``: the search distribution's mean, in the parameters' own values), ``sigma``
+    (its step size in the search space) and ``wall_time`` (seconds since the start).
+    ``targets`` holds the data each target was compared with, ``best_experiment`` the
+    experiment with the best values (without its optimisations) and ``best_result`` its
+    :class:`ExperimentResult`, with the observations (filled when the experiment runs it).
+    """
+
+    name: str
+    best: dict[str, float]
+    loss: float
+    history: xr.Dataset
+    targets: dict[str, np.ndarray] = field(default_factory=dict)
+    best_experiment: Any = None
+    best_result: Any = None
+
+    def plot(self, **kwargs):
+        """The loss curve, and each target's data beside the best fit's observation
+        (:func:`brainspec.plot.optimization.plot_optimization`)."""
+        return behaviour("OptimizationResult.plot")(self, **kwargs)
+
+
+@dataclass
 class ExperimentResult:
-    """Everything an experiment run produced: ``.integration``, ``.observations``, ``.explorations``.
+    """Everything an experiment run produced: ``.integration``, ``.observations``, ``.explorations``
+    (``.continuations``, ``.optimizations``).
 
     ``observation_failures`` names each observation that could not be computed, with the
     reason and what to change; the integration and the other observations are still here.
@@ -254,6 +284,7 @@ class ExperimentResult:
     observations: dict[str, Any] = field(default_factory=dict)
     continuations: dict[str, Any] = field(default_factory=dict)
     observation_failures: dict[str, str] = field(default_factory=dict)
+    optimizations: dict[str, Any] = field(default_factory=dict)
 
     def save(self, path: str | Path) -> Path:
         """Write the whole result to NetCDF (or Zarr, for a ``.zarr`` path): the integration,

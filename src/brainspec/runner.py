@@ -1,5 +1,5 @@
-"""Running a whole experiment: its integration, then its observations, explorations and
-continuations, gathered in one :class:`~brainspec.results.ExperimentResult`.
+"""Running a whole experiment: its integration, then its observations, explorations,
+continuations and optimisations, gathered in one :class:`~brainspec.results.ExperimentResult`.
 
 This is what ``SimulationExperiment.run`` does. It sits above the layers it composes (the engine,
 :mod:`brainspec.observe`, :mod:`brainspec.explore`, :mod:`brainspec.analysis.continuation`,
@@ -40,8 +40,9 @@ def run_experiment(
     progress: bool | None = None,
     units: str = "error",
 ) -> ExperimentResult:
-    """Run the main integration of ``experiment``, then each observation, exploration and
-    continuation.
+    """Run the main integration of ``experiment``, then each observation, exploration,
+    continuation and optimisation (each optimisation's ``best_result`` is a run of its best
+    values, with the fit's noise).
 
     The model's units are checked first (:func:`~brainspec.symbolic.scale.check_run_units`):
     a term whose dimensions cannot match is a :class:`~brainspec.errors.UnitError`, or with
@@ -49,6 +50,11 @@ def run_experiment(
     ``store`` (a Zarr path) streams them to disk and resumes an interrupted sweep.
     """
     check_run_units(experiment.dynamics, units)
+    if experiment.optimizations:  # a misnamed free parameter is refused before any run
+        from brainspec.optimize.fit import check
+
+        for optimization in experiment.optimizations:
+            check(experiment, optimization)
     with reading():  # the run reads the specification: serialise it once
         trace, plan, name = run_integration(
             experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress
@@ -78,6 +84,20 @@ def run_experiment(
 
         for continuation in experiment.continuations:
             continuations[continuation] = run_continuation(experiment, continuation)
+    optimizations = {}
+    if experiment.optimizations:
+        from brainspec.optimize.fit import run_optimization
+
+        for optimization in experiment.optimizations:
+            log.info("running optimization %s", optimization)
+            fit = run_optimization(
+                experiment, optimization, backend=backend, client=client, progress=progress,
+                seed=plan.seed,
+            )  # fmt: skip
+            fit.best_result = run_experiment(
+                fit.best_experiment, backend, client=client, progress=progress, units="off"
+            )
+            optimizations[optimization] = fit
     return ExperimentResult(
         experiment=experiment,
         integration=integration,
@@ -85,4 +105,5 @@ def run_experiment(
         observations=observations,
         observation_failures=failed,
         continuations=continuations,
+        optimizations=optimizations,
     )

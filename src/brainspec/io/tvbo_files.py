@@ -122,9 +122,10 @@ def is_tvbo_experiment(data: Any) -> bool:
     """
     if not isinstance(data, dict):
         return False
-    if {"local_dynamics", "free_parameters"} & set(data) or (_EXPERIMENT_KEPT - {"name"}) & set(
-        data
-    ):
+    own = {"optimizations"} if _brainspecs("optimizations", data.get("optimizations")) else set()
+    if {"local_dynamics", "free_parameters"} & set(data) or (
+        _EXPERIMENT_KEPT - {"name"} - own
+    ) & set(data):
         return True
     if "model" in data and "dynamics" not in data and isinstance(data["model"], dict):
         return True

@@ -24,6 +24,7 @@ from brainspec.schema.experiment import Integration, Noise, SimulationExperiment
 from brainspec.schema.exploration import Exploration, ExplorationAxis
 from brainspec.schema.network import Coupling, Network, Node, Stimulus
 from brainspec.schema.observation import Observation
+from brainspec.schema.optimization import FreeParameter, Optimization, Target
 
 __all__ = [
     "Continuation",
@@ -35,17 +36,20 @@ __all__ = [
     "Equation",
     "Exploration",
     "ExplorationAxis",
+    "FreeParameter",
     "Function",
     "Integration",
     "Network",
     "Node",
     "Noise",
     "Observation",
+    "Optimization",
     "Parameter",
     "Range",
     "SimulationExperiment",
     "SpecModel",
     "StateVariable",
     "Stimulus",
+    "Target",
     "TimeIntegration",
 ]

@@ -27,6 +27,7 @@ from brainspec.schema.exploration import Exploration
 from brainspec.schema.network import Coupling, Network, Stimulus
 from brainspec.schema.observation import Observation
 from brainspec.schema.ontology import Curie, Iri
+from brainspec.schema.optimization import Optimization
 
 __all__ = ["Integration", "Noise", "SimulationExperiment"]
 
@@ -334,6 +335,7 @@ class SimulationExperiment(SpecModel):
     observations: dict[str, Observation] = Field(default_factory=dict)
     explorations: dict[str, Exploration] = Field(default_factory=dict)
     continuations: dict[str, Continuation] = Field(default_factory=dict)
+    optimizations: dict[str, Optimization] = Field(default_factory=dict)
     iri: Iri | None = None
     label: str | None = None
     definition: str | None = None
@@ -375,7 +377,8 @@ class SimulationExperiment(SpecModel):
     def complete(self) -> SimulationExperiment:
         """Fill each exploration's and observation's ``name`` from its key, and the model's names."""
         self.dynamics.complete()
-        for entries in (self.explorations, self.observations, self.stimuli, self.continuations):
+        entries_of = (self.explorations, self.observations, self.stimuli, self.continuations)
+        for entries in (*entries_of, self.optimizations):
             for key, entry in entries.items():
                 if entry.name is None:
                     entry.name = key

@@ -1,0 +1,20 @@
+"""Fitting models to data: the free parameters of an experiment tuned so that its observations
+match targets (empirical FC, a spectrum, any observation), by a search whose every generation
+runs as one exploration.
+
+:func:`run_optimization` runs an experiment's :class:`~brainspec.schema.Optimization` (what
+``experiment.run()`` does for each of them); :class:`CMAES` and :func:`minimize` are the
+CMA-ES it uses (:mod:`brainspec.optimize.cma`), usable on their own; :func:`loss` is the loss
+of one observation against its data.
+
+Examples
+--------
+>>> es = minimize(lambda x: float((x ** 2).sum()), [1.0, -1.0], sigma=0.5, seed=0)
+>>> es.best_f < 1e-20
+True
+"""
+
+from brainspec.optimize.cma import CMAES, minimize
+from brainspec.optimize.fit import loss, run_optimization, target_data, with_values
+
+__all__ = ["CMAES", "loss", "minimize", "run_optimization", "target_data", "with_values"]
