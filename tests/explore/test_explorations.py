@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -207,7 +209,7 @@ def test_resumed_zarr_sweep_equals_an_uninterrupted_one(tmp_path, monkeypatch):
     assert uninterrupted.explorations["tau"].data.shape == fresh.shape
 
 
-def test_sweep_on_a_local_dask_cluster_equals_the_local_one():
+def test_sweep_on_a_local_dask_cluster_equals_the_local_one(caplog):
     from distributed import Client, LocalCluster
 
     local = noisy_sweep(chunk_size=2).run("numpy").explorations["tau"].data
@@ -216,8 +218,14 @@ def test_sweep_on_a_local_dask_cluster_equals_the_local_one():
         Client(cluster) as client,
     ):
         remote = noisy_sweep(chunk_size=2).run("numpy", client=client).explorations["tau"].data
+        with caplog.at_level(logging.INFO, logger="brainspec.explore.execute"):
+            spread = noisy_sweep().run("numpy", client=client).explorations["tau"].data
     np.testing.assert_array_equal(remote.values, local.values)
     assert remote.dims == local.dims
+    # without a chunk size the 6 members are cut so that both workers are busy: 3 chunks of 2
+    # or fewer, not one chunk of all (and the members' noise does not depend on the cut)
+    assert any("in 3 chunks of up to 2" in r.getMessage() for r in caplog.records)
+    np.testing.assert_array_equal(spread.values, local.values)
 
 
 def test_exploration_yaml_round_trips(spring):

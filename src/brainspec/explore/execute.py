@@ -3,7 +3,8 @@
 Members run in chunks (``exploration.chunk_size``, or as many as fit ``memory_budget`` bytes of
 trace); each chunk is one batched run on the chosen backend. With ``client`` (a
 ``dask.distributed.Client``, any deployment) chunks become tasks and are gathered into the same
-result. With ``store`` (a Zarr directory, :mod:`brainspec.explore.store`) each finished chunk is
+result; without a chunk size they hold at most half of a worker's share of the members, so
+that every worker is busy. With ``store`` (a Zarr directory, :mod:`brainspec.explore.store`) each finished chunk is
 written at once, member by member, under a key derived from the experiment's hash, so an
 interrupted sweep resumes where it stopped, with any chunk size.
 
@@ -259,6 +260,14 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
     return int(max(1, min(memory_budget, memory_limit()) // (numbers * 8)))
 
 
+def _busy_workers(client, n_members: int) -> int:
+    """Members per chunk on a cluster: at most a half of each worker's share, so that every
+    worker is busy (and the progress bar moves) rather than one holding every member. A store
+    keeps its chunk size from run to run, so it is not cut this way."""
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    return max(1, -(-n_members // (2 * workers)))
+
+
 def _holds_rows(kind: str) -> bool:
     """Whether an observation of ``kind`` holds every row of its members: a raw one, or one
     of a kind without a stream (computed on the whole trace)."""
@@ -305,6 +314,8 @@ def run_exploration(
     if store is None:  # a store holds the members' data on disk
         check_kept(exploration, shape, members.size)
     size = _chunk_size(exploration, experiment, memory_budget)
+    if client is not None and store is None and exploration.chunk_size is None:
+        size = min(size, _busy_workers(client, members.size))
     backend = _one_backend(experiment, plan, members.size, backend)
     sink = ChunkStore.open(store, experiment, name, members.size, size, shape) if store else None
     with sink if sink is not None else contextlib.nullcontext():
