@@ -157,3 +157,22 @@ def test_delays_follow_the_conduction_speeds_unit():
     np.testing.assert_array_equal(delays(3.0, "m/s"), delays(3.0, "mm_per_ms"))  # 3 m/s = 3 mm/ms
     np.testing.assert_array_equal(delays(3000.0, "mm/s"), delays(3.0, "mm_per_ms"))
     assert int(delays(3.0, "mm_per_ms").max()) == 100  # 30 mm / 3 mm/ms = 10 ms = 100 steps
+
+
+def test_a_model_without_units_runs_without_loading_pint():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from brainspec import SimulationExperiment\n"
+        "from brainspec.schema import Network\n"
+        "e = SimulationExperiment(dynamics='Generic2dOscillator', coupling='Linear',\n"
+        "    network=Network.from_matrices([[0, 1], [1, 0]], [[0, 30], [30, 0]]))\n"
+        "e.integration.duration, e.integration.step_size = 10.0, 0.1\n"
+        "assert e.run('numpy').integration.data.time.attrs['units'] == 'ms'\n"
+        "report = e.dynamics.check_units()\n"
+        "assert list(report) == [] and report.time_unit is None and report.unchecked\n"
+        "assert 'pint' not in sys.modules, 'pint loaded for a model without units'\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)

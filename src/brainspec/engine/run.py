@@ -317,12 +317,15 @@ def _delay_factor(experiment) -> float:
     net = experiment.network
     speed = net.parameters.get("conduction_speed")
     speed_unit = (speed.unit if speed is not None else None) or f"{net.distance_unit}/ms"
+    run_unit = run_time(experiment).unit
+    if net.distance_unit == "mm" and speed_unit in ("mm_per_ms", "mm/ms") and run_unit == "ms":
+        return 1.0  # TVB's units (read without pint)
     where = "network.parameters['conduction_speed'].unit"
     delay_unit = parse_unit(net.distance_unit, where="network.distance_unit") / parse_unit(
         speed_unit, where=where
     )
     try:
-        return conversion_factor(delay_unit, parse_unit(run_time(experiment).unit))
+        return conversion_factor(delay_unit, parse_unit(run_unit))
     except UnitError:
         raise SpecError(
             f"tract lengths in {net.distance_unit} over a conduction speed in {speed_unit} are not "

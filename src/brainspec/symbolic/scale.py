@@ -245,11 +245,27 @@ def _check_per_time(state: str, state_unit: pint.Unit, rhs_unit: pint.Unit) -> N
         )
 
 
+def _without_units(dynamics: Dynamics) -> bool:
+    """True when the model gives no unit anywhere (TVB's models mostly)."""
+    entries = [
+        *dynamics.parameters.values(), *dynamics.state_variables.values(),
+        *dynamics.coupling_inputs.values(), *dynamics.derived_parameters.values(),
+        *dynamics.derived_variables.values(),
+    ]  # fmt: skip
+    return dynamics.time_unit is None and all(not e.unit for e in entries)
+
+
 def _scale(dynamics: Dynamics) -> ScaledModel:
     problems: list[str] = []
     unchecked: list[str] = []
     conversions: list[str] = []
     units = _declared_units(dynamics, problems, unchecked)
+    if _without_units(dynamics):  # nothing to check or convert (and pint is not loaded)
+        derived = [*dynamics.derived_parameters.items(), *dynamics.derived_variables.items()]
+        kinds = ["derived parameter"] * len(dynamics.derived_parameters)
+        kinds += ["derived variable"] * len(dynamics.derived_variables)
+        unchecked += [f"{kind} '{name}'" for kind, (name, _) in zip(kinds, derived, strict=True)]
+        return ScaledModel(parse_scalar(dynamics), UnitReport(unchecked=unchecked))
     parsed = parse_dynamics(dynamics)
     if dynamics.time_unit is not None:
         time = _unit(dynamics.time_unit, "Dynamics.time_unit", problems)
@@ -455,6 +471,10 @@ def _by_base(entries: dict, expanded: dict) -> dict:
     return {name: entries[element(name)[0]] for name in expanded if element(name)[0] in entries}
 
 
+#: seconds per unit of the common time units (read without pint)
+_SECONDS = {"s": 1.0, "ms": 1e-3}
+
+
 @dataclass(frozen=True)
 class RunTime:
     """The unit a run's time is in (``unit``: the model's time unit, or the experiment's
@@ -470,6 +490,8 @@ class RunTime:
         >>> RunTime("ms").in_seconds(), RunTime("s").in_seconds()
         (0.001, 1.0)
         """
+        if self.unit in _SECONDS:
+            return _SECONDS[self.unit]
         return float(registry().Quantity(1.0, parse_unit(self.unit)).to("s").magnitude)
 
 
