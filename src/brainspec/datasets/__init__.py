@@ -37,7 +37,7 @@ from brainspec.datasets.catalogue import DATASETS, Dataset, package_folder
 from brainspec.datasets.matrices import read_array
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.network.connectome import from_matrices
-from brainspec.observe.fc import correlation_matrix
+from brainspec.observe.fc import functional_connectivity
 
 if TYPE_CHECKING:
     from brainspec.schema.network import Network
@@ -177,14 +177,10 @@ def _bold(series: np.ndarray, labels, tr: float) -> xr.DataArray:
 
 
 def _fc(bold: xr.DataArray) -> xr.DataArray:
-    """The Pearson FC ``(node, node_)`` of a ``(time, node)`` BOLD."""
-    labels = bold.coords["node"].values
-    return xr.DataArray(
-        correlation_matrix(bold.values),
-        dims=("node", "node_"),
-        coords={"node": labels, "node_": labels},
-        attrs={"kind": "fc"},
-    )
+    """The Pearson FC ``(node, node_)`` of a ``(time, node)`` BOLD (its samples by index: a
+    set without a repetition time has NaN times)."""
+    fc = functional_connectivity(bold.values, labels=bold.coords["node"].values)
+    return fc.assign_attrs(kind="fc")
 
 
 def group_fc(fcs: xr.DataArray) -> xr.DataArray:

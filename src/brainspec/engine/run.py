@@ -318,8 +318,9 @@ def _delay_factor(experiment) -> float:
     speed = net.parameters.get("conduction_speed")
     speed_unit = (speed.unit if speed is not None else None) or f"{net.distance_unit}/ms"
     run_unit = run_time(experiment).unit
-    if net.distance_unit == "mm" and speed_unit in ("mm_per_ms", "mm/ms") and run_unit == "ms":
-        return 1.0  # TVB's units (read without pint)
+    distance = net.distance_unit
+    if speed_unit in (f"{distance}/{run_unit}", f"{distance}_per_{run_unit}"):
+        return 1.0  # a distance per the run's time unit: nothing to convert (no pint to load)
     where = "network.parameters['conduction_speed'].unit"
     delay_unit = parse_unit(net.distance_unit, where="network.distance_unit") / parse_unit(
         speed_unit, where=where

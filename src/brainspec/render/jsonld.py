@@ -27,19 +27,13 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from brainspec.schema.dynamics import NAMED_FIELDS
+
 __all__ = ["VOCAB", "context", "jsonld_data", "to_jsonld"]
 
 #: the IRI of brainspec's vocabulary (the fields of its specifications)
 VOCAB = "https://w3id.org/brainspec/vocab/"
 
-_SECTIONS = (
-    "parameters",
-    "derived_parameters",
-    "functions",
-    "state_variables",
-    "derived_variables",
-    "coupling_inputs",
-)
 _TYPES = {
     "parameters": "Parameter",
     "derived_parameters": "DerivedParameter",
@@ -67,7 +61,7 @@ def context() -> dict[str, Any]:
         "description": "dcterms:description",
         "references": "dcterms:references",
         "grounding": {"@id": f"{VOCAB}grounding", "@type": "@id"},
-        **{section: {"@container": "@set"} for section in _SECTIONS},
+        **{section: {"@container": "@set"} for section in NAMED_FIELDS},
     }
 
 
@@ -96,7 +90,7 @@ def _dynamics(d) -> dict[str, Any]:
     data = d.to_data()
     data.pop("extensions", None)
     own = data.get("iri")
-    for section in _SECTIONS:
+    for section in NAMED_FIELDS:
         entries = data.pop(section, None)
         if entries:
             data[section] = [

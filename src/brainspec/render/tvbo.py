@@ -31,17 +31,10 @@ from __future__ import annotations
 from typing import Any
 
 from brainspec.io.tvbo_expressions import to_tvbo as expression_to_tvbo
+from brainspec.schema.dynamics import NAMED_FIELDS
 
 __all__ = ["coupling_tvbo_data", "dynamics_tvbo_data", "experiment_tvbo_data", "to_tvbo"]
 
-_SECTIONS = (
-    "parameters",
-    "derived_parameters",
-    "functions",
-    "state_variables",
-    "derived_variables",
-    "coupling_inputs",
-)
 #: brainspec's defaults that TVB-O's files leave out
 _DEFAULTS = {
     None: {"number_of_modes": 1, "autonomous": True},
@@ -73,7 +66,7 @@ def dynamics_tvbo_data(d) -> dict[str, Any]:
     for key, default in _DEFAULTS[None].items():
         if data.get(key) == default:
             del data[key]
-    for section in _SECTIONS:
+    for section in NAMED_FIELDS:
         for name, entry in data.get(section, {}).items():
             entry.pop("name", None)
             for key, default in _DEFAULTS.get(section, {}).items():

@@ -54,7 +54,8 @@ __all__ = [
     "StateVariable",
 ]
 
-_NAMED_FIELDS = (
+#: the sections of a model that map names to entries, in the order they are written
+NAMED_FIELDS = (
     "parameters",
     "derived_parameters",
     "functions",
@@ -112,7 +113,7 @@ class Dynamics(SpecModel):
         if not isinstance(data, dict):
             return data
         data = dict(data)
-        for field in _NAMED_FIELDS:
+        for field in NAMED_FIELDS:
             entries = data.get(field)
             if not isinstance(entries, dict):
                 continue
@@ -141,7 +142,7 @@ class Dynamics(SpecModel):
         Called on construction; call it again after adding entries to a mapping by hand (every
         method that reads the model does so itself).
         """
-        for field in _NAMED_FIELDS:
+        for field in NAMED_FIELDS:
             for key, entry in getattr(self, field).items():
                 if entry.name is None:
                     entry.name = key
