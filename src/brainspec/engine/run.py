@@ -98,7 +98,8 @@ def make_plan(
         ``(n_batch, n_states)`` initial states, one row per batch member (default: the
         specification's initial values, one member).
     parameter_values
-        ``name -> (n_batch,)`` values per batch member, overriding the specification.
+        ``name -> (n_batch,)`` values per batch member, overriding the specification; a model
+        parameter may also be ``(n_batch, n_nodes)``, a value per member and node.
     batch
         The number of members (default: from the arrays given, else 1).
     """
@@ -126,11 +127,22 @@ def make_plan(
     for name, values in overrides.items():
         if name not in sweepable:
             raise SpecError(f"unknown parameter '{name}'{did_you_mean(name, sweepable)}")
-        values = np.atleast_1d(np.asarray(values, dtype=float))
+        values = np.asarray(values, dtype=float)
+        if values.ndim == 2:  # (members, nodes): a model parameter per member and node
+            if name not in d.parameters or values.shape[1] != n_nodes:
+                raise SpecError(
+                    f"parameter '{name}' has values of shape {values.shape}; per member and "
+                    f"node they must be (members, {n_nodes}) for a model parameter",
+                    hint="give one value per member, or a (members, nodes) array of a model "
+                    "parameter",
+                )
+        else:
+            values = np.atleast_1d(values)
+        members = values.shape[0] if values.ndim == 2 else values.size
         if batch == 1 and given is None:
-            batch = values.size
-        if values.size not in (1, batch):
-            raise SpecError(f"parameter '{name}' has {values.size} values for {batch} members")
+            batch = members
+        if members not in (1, batch):
+            raise SpecError(f"parameter '{name}' has {members} values for {batch} members")
         overrides[name] = values
 
     if initial_states is None:  # one value, or one per node
@@ -147,7 +159,8 @@ def make_plan(
     params = np.empty((len(prog.parameters), n_nodes, batch))
     for i, name in enumerate(prog.model_parameters):
         if name in overrides:
-            params[i] = overrides[name][None, :]
+            given_values = overrides[name]
+            params[i] = given_values.T if given_values.ndim == 2 else given_values[None, :]
         else:
             value = parameter_value(d, name)
             params[i] = _values(f"parameter '{name}'", value, n_nodes)[:, None]
