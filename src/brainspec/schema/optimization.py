@@ -56,6 +56,7 @@ class FreeParameter(SpecModel):
     lo: Finite | None = None
     hi: Finite | None = None
     transform: Literal["sigmoid", "log"] | None = None
+    per_node: bool = False
 
     @model_validator(mode="before")
     @classmethod
@@ -194,10 +195,12 @@ class Optimization(SpecModel):
     name: str | None = None
     free_parameters: dict[str, FreeParameter]
     targets: dict[str, Target]
-    method: Literal["cma"] = "cma"
+    method: Literal["cma", "adam", "tpe"] = "cma"
     max_steps: Annotated[int, Field(ge=1)] = 20
     population: Annotated[int, Field(ge=2)] | None = None
     sigma: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 1.0
+    learning_rate: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 0.05
+    starts: Annotated[int, Field(ge=1)] = 1
     seed: int | None = None
 
     @model_validator(mode="after")
