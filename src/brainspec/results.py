@@ -68,10 +68,15 @@ def _member_coords(members) -> dict[str, Any]:
 def _label_states(experiment, plan, values: np.ndarray, leading: list[str]):
     """Dims and coordinates of ``values`` ``(*leading, n_states, n_nodes)``: the states become
     ``variable`` (and ``mode`` for a model with modes, last), a single node loses its dim.
+    ``n_states`` are the plan's recorded states (``plan.recorded``). ``values`` comes back as
+    a view, not a copy.
 
     Returns ``(values, dims, coords, variable names)``.
     """
     states = list(plan.kernel.program.states)
+    recorded = getattr(plan, "recorded", None)
+    if recorded is not None:
+        states = [states[i] for i in recorded]
     modes = experiment.dynamics.number_of_modes
     dims = [*leading, "variable", "node"]
     coords: dict[str, Any] = {}
@@ -83,7 +88,7 @@ def _label_states(experiment, plan, values: np.ndarray, leading: list[str]):
         coords["mode"] = pd.Index(range(modes), name="mode")
     coords["variable"] = pd.Index(states, name="variable")
     if values.shape[len(leading) + 1] == 1:
-        values = values.take(0, axis=len(leading) + 1)
+        values = values[(slice(None),) * (len(leading) + 1) + (0,)]  # a view (take copies)
         dims.remove("node")
     else:
         labels = [n.label or str(n.id) for n in experiment.network.nodes]
@@ -123,7 +128,8 @@ class IntegrationResult:
             "units": json.dumps({s: d.state_variables[s].unit for s in states}),
         }
         if getattr(plan, "random_start", None) is not None:  # the drawn state at t = 0
-            start, *_ = _label_states(experiment, plan, plan.x0[None, ..., 0], ["time"])
+            x0 = plan.x0 if plan.recorded is None else plan.x0[list(plan.recorded)]
+            start, *_ = _label_states(experiment, plan, x0[None, ..., 0], ["time"])
             attrs["initial_state"] = json.dumps(np.asarray(start[0]).tolist())
         return cls(xr.DataArray(values, dims=dims, coords=coords, attrs=attrs, name=d.name))
 

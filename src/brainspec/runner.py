@@ -51,22 +51,31 @@ def run_experiment(
     """
     check_run_units(experiment.dynamics, units)
     if experiment.optimizations:  # a misnamed free parameter is refused before any run
-        from brainspec.optimize.fit import check
+        from brainspec.optimize.fit import check, run_order
 
-        for optimization in experiment.optimizations:
+        for optimization in run_order(experiment):
             check(experiment, optimization)
-    with reading():  # the run reads the specification: serialise it once
-        trace, plan, name = run_integration(
-            experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress
-        )
-        integration = IntegrationResult.from_trace(experiment, plan, trace, backend=name)
-    observations, failed = {}, {}
-    if experiment.observations:
-        from brainspec.observe.observe import results
+    streams = []  # the observations, fed every state as the run makes its rows
+
+    def observe(plan):
         from brainspec.observe.stream import ObservationStream
 
-        stream = ObservationStream(experiment, plan.dt, trace.shape[2], plan.kernel.program.states)
-        stream(0, trace, plan.times())
+        states, times = plan.kernel.program.states, plan.times()
+        stream = ObservationStream(experiment, plan.dt, plan.batch_shape[0], states)
+        streams.append(stream)
+        return lambda first, rows: stream(first, rows, times[first : first + len(rows)])
+
+    with reading():  # the run reads the specification: serialise it once
+        trace, plan, name = run_integration(
+            experiment, backend, keep_nonfinite=keep_nonfinite, progress=progress,
+            observe=observe if experiment.observations else None,
+        )  # fmt: skip
+        integration = IntegrationResult.from_trace(experiment, plan, trace, backend=name)
+    observations, failed = {}, {}
+    if streams:
+        from brainspec.observe.observe import results
+
+        stream = streams[0]
         observations, failed = results(experiment, stream.finish()), stream.failures
     explorations = {}
     if experiment.explorations:
@@ -86,13 +95,13 @@ def run_experiment(
             continuations[continuation] = run_continuation(experiment, continuation)
     optimizations = {}
     if experiment.optimizations:
-        from brainspec.optimize.fit import run_optimization
+        from brainspec.optimize.fit import run_optimization, run_order
 
-        for optimization in experiment.optimizations:
+        for optimization in run_order(experiment):  # each after the one it starts from
             log.info("running optimization %s", optimization)
             fit = run_optimization(
                 experiment, optimization, backend=backend, client=client, progress=progress,
-                seed=plan.seed,
+                seed=plan.seed, previous=optimizations,
             )  # fmt: skip
             fit.best_result = run_experiment(
                 fit.best_experiment, backend, client=client, progress=progress, units="off"

@@ -73,7 +73,7 @@ def test_the_history_and_the_best_result(fitted):
     fit = result.optimizations["g"]
     h = fit.history
     assert h.sizes == {"step": 8, "target": 1, "member": 6, "parameter": 1}
-    assert set(h.data_vars) == {"loss", "best_loss", "target_loss", "population_loss", "mean",
+    assert set(h.data_vars) == {"loss", "best_loss", "target_loss", "population_loss", "mean", "value",
                                 "sigma", "wall_time"}  # fmt: skip
     assert np.all(np.diff(h["wall_time"].values) > 0)
     assert np.all((h["mean"].values > 0.0) & (h["mean"].values < 0.55))

@@ -95,10 +95,11 @@ def test_optimization_errors():
     with pytest.raises(SpecError, match="Optimization.method"):
         Optimization(free_parameters={"a": FreeParameter(value=1.0)},
                      targets={"fc": Target(observation="fc", data=[[1.0]])}, method="simplex")  # fmt: skip
-    assert fit().population_size == 8
+    assert fit().population_size(2) == 8
     one = Optimization(free_parameters={"a": FreeParameter(value=1.0)},
                        targets={"fc": Target(observation="fc", data=[[1.0]])})  # fmt: skip
-    assert one.population_size == 4  # 4 + floor(3 ln 1)
+    assert one.population_size(1) == 4  # 4 + floor(3 ln 1)
+    assert one.population_size(80) == 17  # 4 + floor(3 ln 80): a per-node parameter's nodes
 
 
 def test_a_key_and_its_name_must_agree():

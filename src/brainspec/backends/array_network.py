@@ -87,6 +87,7 @@ class NetworkStep:
     delays: object  # (edges, batch), in steps
     members: np.ndarray  # (1, batch)
     horizon: int
+    fractions: object = None  # (edges, batch): interpolated reads (None: rounded delays)
 
     @classmethod
     def of(
@@ -103,10 +104,13 @@ class NetworkStep:
         stimulus_weights,
         n_nodes: int,
         horizon: int,
+        fractions=None,
     ) -> NetworkStep:
         """The step of ``kernel``'s coupling and stimuli, with the generated functions of
         ``scope`` and the network arrays of :class:`~brainspec.lower.plan.NetworkArrays`
-        (as numpy or jax arrays)."""
+        (as numpy or jax arrays). With ``fractions`` ``f`` (edges, batch) an edge of delay
+        ``k`` reads ``(1 - f) * H[n - k] + f * H[n - k - 1]`` (plain arithmetic: jax traces
+        it, and differentiates it in ``f``)."""
         cp = kernel.coupling
         rows = cp.history_states if cp is not None else ()
         stimuli = tuple(
@@ -134,6 +138,7 @@ class NetworkStep:
             delays=delays,
             members=np.arange(delays.shape[1])[None, :],
             horizon=horizon,
+            fractions=fractions,
         )
 
     def inputs(self, state: Sequence, H, n, t, base: Sequence) -> tuple[list, object]:
@@ -148,9 +153,7 @@ class NetworkStep:
             cparams = self.coupling_params
             for term, target in zip(self.terms, self.term_inputs, strict=True):
                 args = [
-                    state[s][self.targets]
-                    if side == "i"
-                    else H[past, self.rows[s], self.sources, self.members]
+                    state[s][self.targets] if side == "i" else self._delayed(H, past, s)
                     for s, side in term
                 ]
                 value = self.ops.broadcast_to(self.pre(*args, *cparams), args[0].shape)
@@ -159,6 +162,15 @@ class NetworkStep:
         for target, stimulus, params, weights in self.stimuli:
             inputs[target] = inputs[target] + stimulus(t, *params) * weights
         return inputs, H
+
+    def _delayed(self, H, past, s):
+        """State ``s`` of each edge's source at its delay (``past``: the ring positions of
+        ``n - k``), interpolated with the step before when there are fractions."""
+        now = H[past, self.rows[s], self.sources, self.members]
+        if self.fractions is None:
+            return now
+        before = H[(past - 1) % self.horizon, self.rows[s], self.sources, self.members]
+        return (1.0 - self.fractions) * now + self.fractions * before
 
 
 def initial_history(plan: RunPlan) -> np.ndarray:

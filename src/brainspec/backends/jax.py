@@ -172,6 +172,7 @@ def _network_scan(kernel: KernelSpec) -> Callable:
             stimulus_weights=net["stimulus_weights"],
             n_nodes=n_nodes,
             horizon=H.shape[0],
+            fractions=net.get("fractions"),
         )
 
         def body(carry, xs):
@@ -199,6 +200,7 @@ def _network_arrays(plan: RunPlan) -> dict:
         "sources": jnp.asarray(net.sources),
         "weights": jnp.asarray(net.weights, dtype=jnp.float64),
         "delays": jnp.asarray(net.delays),
+        **({} if net.fractions is None else {"fractions": jnp.asarray(net.fractions)}),
         "coupling_params": jnp.asarray(net.coupling_params, dtype=jnp.float64),
         "stimulus_params": [jnp.asarray(p, dtype=jnp.float64) for p in net.stimulus_params],
         "stimulus_weights": jnp.asarray(net.stimulus_weights, dtype=jnp.float64),

@@ -268,8 +268,11 @@ def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
 
 
 def _network(kernel: KernelSpec) -> Driver:
-    """``integrate_network``: batch members ``b0 .. b1 - 1``, every node at every step."""
+    """``integrate_network``: batch members ``b0 .. b1 - 1``, every node at every step; with
+    ``kernel.delays == "interpolate"`` an edge reads ``(1 - f) * H[n - k] + f * H[n - k - 1]``
+    (``fractions`` ``f``, an argument only then)."""
     prog, cp = kernel.program, kernel.coupling
+    interpolate = kernel.delays == "interpolate"
     n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
     n_w = len(kernel.noise_states)
     rows = cp.history_states if cp is not None else ()
@@ -302,11 +305,15 @@ def _network(kernel: KernelSpec) -> Driver:
     if cp is not None:
         parameters = [f"_cp{i}" for i in range(n_cp)]
         nodes = [] if "N" in cp.parameters else ["float(N)"]
+
+        def delayed(q: int) -> str:
+            now = f"H[_b, {rows.index(q)}, _j, _row]"
+            if not interpolate:
+                return now
+            return f"(1.0 - _f) * {now} + _f * H[_b, {rows.index(q)}, _j, _prev]"
+
         for number, (term, target) in enumerate(zip(cp.terms, cp.targets, strict=True)):
-            values = [
-                local("_X", q) if side == "i" else f"H[_b, {rows.index(q)}, _j, _row]"
-                for q, side in term
-            ]
+            values = [local("_X", q) if side == "i" else delayed(q) for q, side in term]
             pre = _written_out(source, "coupling_pre", [*values, *parameters], ["_pre"],
                                f"_p{number}_")  # fmt: skip
             post = _written_out(source, "coupling_post", ["_acc", *parameters, *nodes],
@@ -315,6 +322,8 @@ def _network(kernel: KernelSpec) -> Driver:
                 "_j = sources[_e]",
                 "_row = _pos - delays[_e, _b]  # (n - delay) % L, as 0 <= delay < L",
                 "_row = _row + L if _row < 0 else _row",
+                *(["_prev = _row - 1 if _row > 0 else L - 1", "_f = fractions[_e, _b]"]
+                  if interpolate else []),
                 *pre,
                 "_acc = _acc + weights[_e] * _pre",
             ]
@@ -352,6 +361,7 @@ def _network(kernel: KernelSpec) -> Driver:
         Array("sources", "i64", ("E",)),
         Array("weights", "f64", ("E",)),
         Array("delays", "i64", ("E", "B")),
+        *([Array("fractions", "f64", ("E", "B"))] if interpolate else []),
         Array("indptr", "i64", ("N",)),
         Array("CP", "f64", (n_cp, "B")),
         Array("SP", "f64", (offset, "B")),

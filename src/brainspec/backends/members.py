@@ -16,7 +16,8 @@ A compiled backend provides, per kernel, drivers with one calling convention:
   horizon) the ring buffer of the coupling variables (step ``n`` in column ``n % horizon``,
   kept between chunks; a node's recent past is contiguous, so an edge's delayed reads stay in
   the cache from step to step), the edges in CSR form by target (``sources``, ``weights``, ``delays``
-  (n_edges, B) in steps, ``indptr``), coupling parameters ``CP`` (n, B), stimulus parameters
+  (n_edges, B) in steps, then, when the kernel interpolates its delays, ``fractions`` (n_edges,
+  B), ``indptr``), coupling parameters ``CP`` (n, B), stimulus parameters
   ``SP`` (n, B) and weights ``SW`` (n_stimuli, N); ``out`` (rows, n_states, N, B). The coupling
   is computed from the history once per step and held over its stages.
 
@@ -232,6 +233,18 @@ def member_statistics(plan: RunPlan, integrate_stats, statistics) -> dict[str, n
     return out
 
 
+def _fractions(plan: RunPlan) -> tuple[np.ndarray, ...]:
+    """The delays' fractions, the driver's argument after ``delays`` when its kernel
+    interpolates (``()`` when it rounds); a plan whose network and kernel disagree is refused."""
+    fractions = plan.network.fractions
+    if (fractions is not None) != (plan.kernel.delays == "interpolate"):
+        raise ValueError(
+            f"the plan's kernel reads delays by {plan.kernel.delays!r} but its network "
+            + ("has no fractions" if fractions is None else "has fractions")
+        )
+    return () if fractions is None else (np.ascontiguousarray(fractions, dtype=np.float64),)
+
+
 def simulate_network(plan: RunPlan, integrate_network) -> np.ndarray:
     """Integrate a coupled network (or stimulated nodes) with the driver ``integrate_network``;
     the trace ``(n_records, n_states, n_nodes, n_batch)``."""
@@ -253,6 +266,7 @@ def simulate_network(plan: RunPlan, integrate_network) -> np.ndarray:
         np.ascontiguousarray(net.sources, dtype=np.int64),
         np.ascontiguousarray(net.weights, dtype=f64),
         np.ascontiguousarray(net.delays, dtype=np.int64),
+        *_fractions(plan),
         np.ascontiguousarray(net.indptr, dtype=np.int64),
         np.ascontiguousarray(net.coupling_params, dtype=f64),
         np.ascontiguousarray(SP, dtype=f64),

@@ -204,6 +204,7 @@ def network_step(plan: RunPlan, scope: dict) -> NetworkStep:
         stimulus_weights=net.stimulus_weights,
         n_nodes=net.n_nodes,
         horizon=net.horizon,
+        fractions=net.fractions,
     )
 
 

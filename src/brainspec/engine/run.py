@@ -28,6 +28,7 @@ import logging
 import math
 import sys
 from collections.abc import Mapping
+from functools import partial
 
 import numpy as np
 
@@ -51,6 +52,7 @@ __all__ = [
     "noise_seed",
     "plan_of",
     "random_start",
+    "recorded_states",
     "run_integration",
     "steps_of",
     "sweepable_parameters",
@@ -187,7 +189,10 @@ def make_plan(
     if integ.initial_conditions == "random" and seed is None:
         seed = noise_seed(experiment)  # the run's seed, drawn and recorded like the noise's
     plan = RunPlan(
-        kernel=KernelSpec(prog, _method_name(method), kind, noise_states, clamp, coupling, stimuli),
+        kernel=KernelSpec(
+            prog, _method_name(method), kind, noise_states, clamp, coupling, stimuli,
+            delays="round" if network is None or network.fractions is None else "interpolate",
+        ),  # fmt: skip
         x0=x0,
         params=params,
         inputs=np.zeros((len(prog.coupling_inputs), n_nodes, batch)),
@@ -276,7 +281,10 @@ def sweepable_parameters(experiment) -> list[str]:
 
 
 def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) -> NetworkArrays:
-    """The runtime arrays of the network: edges, delays in steps, coupling and stimulus values."""
+    """The runtime arrays of the network: edges, delays in steps, coupling and stimulus values.
+
+    Delays are ``d = length / conduction_speed / dt`` steps: ``rint(d)``, or with
+    ``network.delays == "interpolate"`` ``floor(d)`` and the fractions ``d - floor(d)``."""
     net = experiment.network
     n = net.number_of_nodes
     targets, sources, weights, lengths = edges(net)  # sorted by target, then source
@@ -288,9 +296,14 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
         raise SpecError("network.conduction_speed must be positive")
     edge_lengths = lengths[:, None] * _delay_factor(experiment)  # length / speed in run time
     rows = coupling.history_states if coupling is not None else ()
-    _check_history(edge_lengths, speed, dt, max(len(rows), 1), n, batch)
-    delays = np.rint(edge_lengths / speed[None, :] / dt).astype(np.int64)
-    delays = np.ascontiguousarray(np.broadcast_to(delays, (targets.size, batch)))
+    interpolate = net.delays == "interpolate"
+    _check_history(edge_lengths, speed, dt, max(len(rows), 1), n, batch, interpolate)
+    steps = edge_lengths / speed[None, :] / dt
+    whole = np.floor(steps) if interpolate else np.rint(steps)
+    delays = np.ascontiguousarray(np.broadcast_to(whole.astype(np.int64), (targets.size, batch)))
+    fractions = None
+    if interpolate:
+        fractions = np.ascontiguousarray(np.broadcast_to(steps - whole, (targets.size, batch)))
 
     def values(params, prefix: str) -> np.ndarray:
         out = np.empty((len(params), batch))
@@ -321,6 +334,7 @@ def network_arrays(experiment, coupling, batch: int, dt: float, overrides=None) 
         coupling_params=cparams,
         stimulus_params=stim_params,
         stimulus_weights=stim_weights,
+        fractions=fractions,
     )
 
 
@@ -348,27 +362,40 @@ def _delay_factor(experiment) -> float:
         ) from None
 
 
-def history_numbers(edge_lengths, speed: float, dt: float, n_history: int, n_nodes: int):
+def history_numbers(
+    edge_lengths, speed: float, dt: float, n_history: int, n_nodes: int, interpolate=False
+):
     """``(horizon, numbers per member)`` of a network's delay history: the backends keep
     ``horizon`` = the longest delay in steps + 1 steps of the ``n_history`` coupling variables
-    at every node, and one delay per edge (``inf`` where the delays are not finite).
+    at every node, and one delay per edge (``inf`` where the delays are not finite). With
+    ``interpolate`` (``Network(delays="interpolate")``) the longest delay is ``floor`` of
+    ``length / speed / dt``, the history keeps one step more and each edge a fraction too.
 
     >>> history_numbers(np.array([3.0, 6.0]), speed=3.0, dt=0.5, n_history=1, n_nodes=2)
     (5, 12)
+    >>> history_numbers(np.array([3.0, 6.0]), speed=3.0, dt=0.5, n_history=1, n_nodes=2,
+    ...                 interpolate=True)
+    (6, 16)
     """
+    whole = np.floor if interpolate else np.rint
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        longest = float(np.rint(np.max(edge_lengths) / speed / dt))  # = the delays' max
-    horizon = int(longest) + 1 if np.isfinite(longest) else math.inf
-    return horizon, horizon * n_history * n_nodes + edge_lengths.size
+        longest = float(whole(np.max(edge_lengths) / speed / dt))  # = the delays' max
+    extra, per_edge = (2, 2) if interpolate else (1, 1)
+    horizon = int(longest) + extra if np.isfinite(longest) else math.inf
+    return horizon, horizon * n_history * n_nodes + per_edge * edge_lengths.size
 
 
-def _check_history(edge_lengths, speed, dt: float, n_history: int, n: int, batch: int) -> None:
+def _check_history(
+    edge_lengths, speed, dt: float, n_history: int, n: int, batch: int, interpolate=False
+) -> None:
     """Refuse a delay history that would not fit the memory budget, before anything of its size
     is allocated (:func:`history_numbers` float64 numbers per member)."""
     if not edge_lengths.size:
         return
-    horizon, numbers = history_numbers(edge_lengths, speed.min(), dt, n_history, n)
-    longest = horizon - 1
+    horizon, numbers = history_numbers(
+        edge_lengths, speed.min(), dt, n_history, n, interpolate=interpolate
+    )
+    longest = horizon - (2 if interpolate else 1)
     nbytes = numbers * batch * 8
     sizes = [(horizon, "step"), (n_history, "coupling variable"), (n, "node")]
     if batch > 1:
@@ -385,11 +412,23 @@ def _check_history(edge_lengths, speed, dt: float, n_history: int, n: int, batch
 
 def _check_run(plan: RunPlan, keep_nonfinite: bool) -> None:
     """Refuse a run whose trace would not fit the memory budget, before compiling or allocating
-    anything: the float64 trace, the mask of :func:`check_finite` (a byte a number), the copy
-    the labelled result makes of a one-node trace (it drops the node axis) and the times."""
-    one_node = plan.batch_shape[0] == 1
-    per_number = 8 + (0 if keep_nonfinite else 1) + (8 if one_node else 0)
-    check_trace(plan, per_number=per_number, per_row=8)
+    anything: the float64 trace of the recorded states and the times. (The mask of
+    :func:`check_finite`, a byte a number, is made chunk by chunk.)"""
+    check_trace(plan, per_row=8, shape=plan.recorded_shape())
+
+
+def recorded_states(dynamics, states) -> tuple[int, ...] | None:
+    """The indices of ``states`` (the program's, one per mode) whose state variable is
+    recorded (``StateVariable.record``); None when every one is.
+
+    >>> from brainspec import Dynamics
+    >>> d = Dynamics(state_variables={"x": {"equation": "y"},
+    ...                               "y": {"equation": "-x", "record": False}})
+    >>> recorded_states(d, ["x", "y"]), recorded_states(d, ["x"])
+    ((0,), None)
+    """
+    keep = tuple(i for i, s in enumerate(states) if state_entry(dynamics, s).record)
+    return None if len(keep) == len(states) else keep
 
 
 def _method_name(method: str) -> str:
@@ -475,13 +514,14 @@ def noise_seed(experiment) -> int | None:
     return int(np.random.SeedSequence().entropy % (2**63))
 
 
-def check_finite(trace: np.ndarray, plan: RunPlan, states, node_labels) -> None:
-    """Raise :class:`SimulationError` at the first non-finite value of ``trace``."""
+def check_finite(trace: np.ndarray, plan: RunPlan, states, node_labels, first: int = 0) -> None:
+    """Raise :class:`SimulationError` at the first non-finite value of ``trace`` (its rows
+    from recorded row ``first`` on)."""
     finite = np.isfinite(trace)
     if finite.all():
         return
     r, s, node, member = (int(v[0]) for v in np.nonzero(~finite))
-    time = float(plan.times()[r])
+    time = float(plan.times()[first + r])
     where = f"node {node_labels[node]}" + (f", batch member {member}" if trace.shape[3] > 1 else "")
     raise SimulationError(
         f"state variable '{states[s]}' became {trace[r, s, node, member]} at t = {time:g} "
@@ -510,12 +550,18 @@ def _progress_bar(plan: RunPlan, progress: bool | None):
 
 
 def run_integration(
-    experiment, backend: str = "auto", *, keep_nonfinite: bool = False, progress=None
-) -> tuple[np.ndarray, RunPlan, str]:
+    experiment, backend: str = "auto", *, keep_nonfinite: bool = False, progress=None,
+    observe=None,
+) -> tuple[np.ndarray, RunPlan, str]:  # fmt: skip
     """Integrate ``experiment`` once on ``backend`` (fixed-step or adaptive): ``(trace, plan,
-    the name of the backend that ran)``. The trace is checked finite (a
+    the name of the backend that ran)``. The trace holds the recorded states only
+    (``StateVariable.record``; ``plan.recorded``). Every state is checked finite (a
     :class:`~brainspec.SimulationError` names the first variable, node and time that diverged)
     unless ``keep_nonfinite``.
+
+    ``observe``, when given, is called with the plan before the run; what it returns is called
+    with ``(first_row, rows)`` for each piece of rows of *all* states as they are made (the
+    observations, which may read states that are not recorded).
 
     Examples
     --------
@@ -530,20 +576,46 @@ def run_integration(
     from brainspec.backends.registry import get_backend
 
     experiment.complete()
+    labels = [n.label or str(n.id) for n in experiment.network.nodes]
+
+    def sinks(plan: RunPlan) -> list:
+        states = plan.kernel.program.states
+        found = [] if keep_nonfinite else [partial(_finite_rows, plan, states, labels)]
+        return found + ([observe(plan)] if observe is not None else [])
+
     if experiment.integration.is_adaptive:
         from brainspec.engine.adaptive import simulate_adaptive
 
         engine = get_backend(backend, adaptive=experiment.integration.method.lower())
         trace, plan = simulate_adaptive(experiment, engine)
-    else:
-        plan = make_plan(experiment)
-        _check_run(plan, keep_nonfinite)
-        engine = get_backend(backend, plan=plan)
-        log.info("running %s with backend %s", experiment.dynamics.name, engine.NAME)
-        with _progress_bar(plan, progress) as plan.progress:
-            trace = engine.simulate(plan)
-        plan.progress = None
-    if not keep_nonfinite:
-        labels = [n.label or str(n.id) for n in experiment.network.nodes]
-        check_finite(trace, plan, plan.kernel.program.states, labels)
+        plan.recorded = recorded_states(experiment.dynamics, plan.kernel.program.states)
+        return _recorded(trace, plan, sinks(plan)), plan, engine.NAME
+    plan = make_plan(experiment)
+    plan.recorded = recorded_states(experiment.dynamics, plan.kernel.program.states)
+    _check_run(plan, keep_nonfinite)
+    engine = get_backend(backend, plan=plan)
+    log.info("running %s with backend %s", experiment.dynamics.name, engine.NAME)
+    found = sinks(plan)
+    plan.sink = partial(_feed, found) if found else None
+    plan.trace_out = out = np.empty(plan.recorded_shape())
+    with _progress_bar(plan, progress) as plan.progress:
+        trace = engine.simulate(plan)
+    plan.progress = plan.sink = plan.trace_out = None
+    if trace is not out:  # a backend of the user's, which does not record through a Recorder
+        trace = _recorded(trace, plan, found)
     return trace, plan, engine.NAME
+
+
+def _feed(sinks, first: int, rows: np.ndarray) -> None:
+    for sink in sinks:
+        sink(first, rows)
+
+
+def _finite_rows(plan: RunPlan, states, labels, first: int, rows: np.ndarray) -> None:
+    check_finite(rows, plan, states, labels, first)
+
+
+def _recorded(trace: np.ndarray, plan: RunPlan, sinks) -> np.ndarray:
+    """A whole trace of every state handed to ``sinks``, then its recorded states."""
+    _feed(sinks, 0, trace)
+    return trace if plan.recorded is None else trace[:, list(plan.recorded)]

@@ -82,9 +82,15 @@ def _exploration(experiment, name: str):
     return experiment.explorations[name].resolved(observed=bool(experiment.observations))
 
 
-def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) -> ChunkResult:
+def run_chunk(
+    experiment, name: str, start: int, stop: int, backend: str, seed, out=None
+) -> ChunkResult:
     """Run members ``start:stop`` of exploration ``name`` as one batch (one batch per step size
     when the integration step is swept).
+
+    ``out`` (explorations that keep traces) is where the members' kept rows go: a ``(rows,
+    recorded states, nodes, stop - start)`` slice of the exploration's result buffer, which the
+    chunk's data then is a view of.
 
     Members that go non-finite (or that an adaptive solver gives up on) are failures of the
     result; an error of the run itself is raised (its caller records the chunk as lost).
@@ -108,7 +114,7 @@ def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) 
     everyone = np.arange(start, stop)
     steps = members.step_sizes(everyone)
     if steps is None:
-        return _run_batch(experiment, exploration, members, everyone, backend, seed)
+        return _run_batch(experiment, exploration, members, everyone, backend, seed, out=out)
     data, failures, observed = None, [], []
     finest = min(members.step_sizes(np.arange(members.size)))
     for dt in dict.fromkeys(steps.tolist()):
@@ -124,6 +130,9 @@ def run_chunk(experiment, name: str, start: int, stop: int, backend: str, seed) 
         observed.append((index, part))
     failures.sort(key=lambda f: f["member"])
     observations, reasons = merged_observations(observed)
+    if out is not None:
+        np.moveaxis(out, -1, 0)[...] = data
+        data = np.moveaxis(out, -1, 0)
     return ChunkResult(start, stop, data, failures, None, observations, reasons)
 
 
@@ -142,11 +151,12 @@ def _noise_substeps(dt: float, finest: float) -> int:
 
 
 def _run_batch(
-    experiment, exploration, members, index, backend, seed, noise_substeps: int = 1
+    experiment, exploration, members, index, backend, seed, noise_substeps: int = 1, out=None
 ) -> ChunkResult:
-    """The members at ``index`` (ascending), all with the experiment's step, as one batch."""
+    """The members at ``index`` (ascending), all with the experiment's step, as one batch
+    (their kept traces written into ``out`` when given: see :func:`run_chunk`)."""
     from brainspec.backends.registry import get_backend
-    from brainspec.engine.run import plan_of
+    from brainspec.engine.run import plan_of, recorded_states
 
     plan = plan_of(
         experiment,
@@ -158,6 +168,7 @@ def _run_batch(
     plan.replicates = members.replicates(index)
     plan.common_noise = exploration.noise == "common"
     plan.noise_substeps = noise_substeps
+    plan.recorded = recorded_states(experiment.dynamics, plan.kernel.program.states)
     if plan.sigma is not None or plan.random_start is not None:
         plan.seed = seed
         plan.draw_initial()  # random initial conditions, by the members' streams
@@ -169,7 +180,7 @@ def _run_batch(
             experiment, plan.dt, plan.batch_shape[0], plan.kernel.program.states,
             transient_steps=plan.n_transient, keep_batch=True,
         )  # fmt: skip
-    plan.sink = sink = ChunkSink(exploration, plan, stream)
+    plan.sink = sink = ChunkSink(exploration, plan, stream, out)
     solver_failures: dict[int, str] = {}
     integ = experiment.integration
     adaptive = integ.method.lower() if integ.is_adaptive else None
@@ -185,6 +196,7 @@ def _run_batch(
     ):
         sink.take_stats(engine.simulate_stats(plan, sink.statistics))  # in the kernel
     else:
+        sink.record_into(plan)  # each kept row written once, by the backend's Recorder
         engine.simulate(plan)
     kept = sink.kept()
     states, times = plan.kernel.program.states, plan.times()
@@ -303,16 +315,20 @@ def run_exploration(
     ``seed`` is the noise seed when the experiment sets none (the seed its single run drew,
     so that common noise is that run's noise); without either a seed is drawn.
     """
-    from brainspec.engine.run import noise_seed, plan_of
+    from brainspec.engine.run import noise_seed, plan_of, recorded_states
     from brainspec.explore.store import ChunkStore
     from brainspec.results import ExplorationResult
 
     exploration = _exploration(experiment, name)
     members = members_of(experiment, exploration)
     plan = plan_of(experiment, batch=1)
+    plan.recorded = recorded_states(experiment.dynamics, plan.kernel.program.states)
     shape = kept_shape(exploration, plan)
+    buffer = None  # kept traces: every member's rows, written once, members last like a batch's
     if store is None:  # a store holds the members' data on disk
-        check_kept(exploration, shape, members.size)
+        traces = exploration.keeps_trace
+        check_kept(exploration, shape, members.size, copies=1 if traces else 2)
+        buffer = np.empty((*shape, members.size)) if traces else None
     size = _chunk_size(exploration, experiment, memory_budget)
     if client is not None and store is None and exploration.chunk_size is None:
         size = min(size, _busy_workers(client, members.size))
@@ -337,10 +353,14 @@ def run_exploration(
         bar = _progress(members.size, progress, name)
         if bar is not None:
             bar.update(members.size - pending.size)
-        kept = _run_chunks(experiment, name, todo, backend, seed, client, sink, shape, bar)
+        kept = _run_chunks(experiment, name, todo, backend, seed, client, sink, shape, bar, buffer)
         if bar is not None:
             bar.close()
-        data, failures = gather(kept, sink, shape)
+        if buffer is None:
+            data, failures = gather(kept, sink, shape)
+        else:  # the chunks wrote into the buffer: its view, members first, is the data
+            data = np.moveaxis(buffer, -1, 0)
+            failures = [f for r in sorted(kept, key=lambda r: r.start) for f in r.failures]
         if sink is None:
             observations, observation_failures = gathered_observations(kept)
         else:  # every member's observations are in the store (NaN for those not done)
@@ -373,13 +393,20 @@ def _one_backend(experiment, plan, n_members: int, backend: str) -> str:
     return get_backend("auto", plan=dataclasses.replace(plan, x0=every)).NAME
 
 
-def _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, bar):
+def _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, bar, buffer=None):
     """Run ``chunks`` here or on ``client``'s cluster. A chunk that ran goes into the store
     ``sink`` at once; returns the chunks kept in memory: every chunk without a store, the lost
-    ones with one (a lost chunk is never written)."""
+    ones with one (a lost chunk is never written). With ``buffer`` (kept traces, ``(*shape,
+    members)``) a local chunk writes its members' rows into it as it runs; a chunk from the
+    cluster, or a lost one, is copied in."""
     kept: list[ChunkResult] = []
 
     def finished(result: ChunkResult) -> None:
+        if buffer is not None:
+            target = np.moveaxis(buffer[..., result.start : result.stop], -1, 0)
+            if not np.may_share_memory(target, result.data):
+                target[...] = result.data
+            result.data = target
         if result.lost is not None:
             log.warning("exploration %s: members %d:%d lost: %s",
                         name, result.start, result.stop, result.lost)  # fmt: skip
@@ -394,8 +421,9 @@ def _run_chunks(experiment, name, chunks, backend, seed, client, sink, shape, ba
         _run_on_cluster(client, experiment, name, chunks, backend, seed, finished, shape, sink)
         return kept
     for start, stop in chunks:
+        out = buffer[..., start:stop] if buffer is not None else None
         try:
-            result = run_chunk(experiment, name, start, stop, backend, seed)
+            result = run_chunk(experiment, name, start, stop, backend, seed, out)
         except SpecError:
             raise  # the same mistake in every chunk: stop the sweep
         except Exception as err:

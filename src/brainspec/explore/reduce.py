@@ -55,12 +55,18 @@ def dominant_frequency(trace: np.ndarray, dt: float, time_scale: str = "ms") -> 
 class ChunkSink:
     """Receives a chunk of members' recorded rows as the backend makes them (``plan.sink``).
 
-    It keeps every ``subsample``-th row (traces), or running statistics (final, mean, std,
-    min, max, ptp; Chan's pairwise update for mean and variance), so a run of many members
-    holds one time chunk in memory; only ``dominant_frequency`` needs the whole trace. It hands
-    every chunk to ``observations`` (an :class:`~brainspec.observe.stream.ObservationStream`)
-    when the experiment observes something, and notes, per member, where a state first became
-    non-finite.
+    It keeps every ``subsample``-th row of the recorded states (``plan.recorded``) in
+    :attr:`trace` ``(rows, recorded states, nodes, members)``, which is ``out`` when given (a
+    slice of the exploration's result buffer), or running statistics (final, mean, std, min,
+    max, ptp; Chan's pairwise update for mean and variance), so a run of many members holds one
+    time chunk in memory; only ``dominant_frequency`` needs the whole trace. It hands every
+    chunk of all states to ``observations`` (an
+    :class:`~brainspec.observe.stream.ObservationStream`) when the experiment observes
+    something, and notes, per member, where a state first became non-finite.
+
+    With ``subsample`` 1, :meth:`record_into` lets the plan's
+    :class:`~brainspec.lower.plan.Recorder` write the kept rows into :attr:`trace` itself, so
+    that each row is written once.
     """
 
     @property
@@ -76,18 +82,25 @@ class ChunkSink:
         """True when only running statistics are needed (no trace kept, nothing observed)."""
         return bool(self.reductions) and self.trace is None and self.observations is None
 
-    def __init__(self, exploration, plan, observations=None):
+    def __init__(self, exploration, plan, observations=None, out=None):
         rows, n_states, n_nodes, members = plan.trace_shape()
         self.reductions = list(exploration.reductions)
         self.subsample = exploration.subsample
         self.plan = plan
+        recorded = getattr(plan, "recorded", None)
+        self.recorded = list(range(n_states)) if recorded is None else list(recorded)
         tail = (n_states, n_nodes, members)
         self.trace = None
         self.keeps_trace = exploration.keeps_trace
+        self.by_recorder = False
         if self.keeps_trace:
-            shape = (len(range(self.subsample - 1, rows, self.subsample)), *tail)
-            self._check(shape, 8, "the traces a chunk keeps", f"{KEEP_FIX}, a smaller chunk_size")
-            self.trace = np.empty(shape)
+            n_rows = len(range(self.subsample - 1, rows, self.subsample))
+            shape = (n_rows, len(self.recorded), n_nodes, members)
+            if out is None:
+                fix = f"{KEEP_FIX}, a smaller chunk_size"
+                self._check(shape, 8, "the traces a chunk keeps", fix)
+                out = np.empty(shape)
+            self.trace = out
         elif "dominant_frequency" in self.reductions:
             self._check(
                 (rows, *tail),
@@ -117,9 +130,8 @@ class ChunkSink:
         if self.observations is not None:
             self.observations(first, rows)
         if self.keeps_trace:
-            index = np.arange(first, first + len(rows))
-            take = (index % self.subsample) == self.subsample - 1
-            self.trace[index[take] // self.subsample] = rows[take]
+            if not self.by_recorder:
+                self._keep_rows(first, rows)
             return
         if self.trace is not None:
             self.trace[first : first + len(rows)] = rows
@@ -140,6 +152,26 @@ class ChunkSink:
             if wanted & {"max", "ptp"}:
                 np.maximum(self.high, rows.max(axis=0), out=self.high)
         self.final = rows[-1]
+
+    def record_into(self, plan) -> None:
+        """With every row kept (``subsample`` 1), have ``plan``'s Recorder write the recorded
+        states straight into :attr:`trace` (``plan.trace_out``) instead of this sink copying
+        them."""
+        if self.keeps_trace and self.subsample == 1:
+            plan.trace_out, self.by_recorder = self.trace, True
+
+    def _keep_rows(self, first: int, rows: np.ndarray) -> None:
+        """Copy every ``subsample``-th row of the recorded states into :attr:`trace`."""
+        k = self.subsample
+        offset = (k - 1 - first) % k  # the first row of the piece that is kept
+        kept = rows[offset::k]
+        at = (first + offset) // k
+        target = self.trace[at : at + len(kept)]
+        if len(self.recorded) == rows.shape[1]:
+            target[...] = kept
+            return
+        for j, state in enumerate(self.recorded):  # state by state: no temporary copy
+            target[:, j] = kept[:, state]
 
     def take_stats(self, stats: dict) -> None:
         """Use statistics a backend kept in its kernel (see ``numba.simulate_stats``)."""
@@ -172,7 +204,7 @@ class ChunkSink:
     def kept(self) -> np.ndarray:
         """Kept data, members first: ``(members, rows | reductions, states, nodes)``."""
         if self.keeps_trace:
-            return np.moveaxis(self.trace, 3, 0).copy()
+            return np.moveaxis(self.trace, 3, 0)  # a view: the rows stay where they were written
         with np.errstate(all="ignore"):
             values = {
                 "final": self.final,
@@ -186,14 +218,18 @@ class ChunkSink:
                 values["dominant_frequency"] = dominant_frequency(
                     self.trace, self.plan.dt, self.plan.time_scale
                 )
+        n_states = len(self.recorded)
         if not self.reductions:  # keep=[]: the observations only
-            return np.empty((self.final.shape[-1], 0, *self.final.shape[:-1]))
-        return np.moveaxis(np.stack([values[r] for r in self.reductions]), 3, 0)
+            return np.empty((self.final.shape[-1], 0, n_states, self.final.shape[1]))
+        kept = np.stack([values[r][self.recorded] for r in self.reductions])
+        return np.moveaxis(kept, 3, 0)
 
 
 def kept_shape(exploration, plan) -> tuple[int, ...]:
-    """The shape of one member's kept data."""
-    n_states, n_nodes = plan.x0.shape[0], plan.x0.shape[1]
+    """The shape of one member's kept data (of the recorded states, ``plan.recorded``)."""
+    recorded = getattr(plan, "recorded", None)
+    n_states = plan.x0.shape[0] if recorded is None else len(recorded)
+    n_nodes = plan.x0.shape[1]
     if not exploration.keeps_trace:
         return (len(exploration.reductions), n_states, n_nodes)
     rows = len(range(exploration.subsample - 1, plan.n_records, exploration.subsample))
@@ -204,8 +240,8 @@ def check_kept(exploration, shape: tuple[int, ...], n_members: int, copies: int 
     """Refuse an exploration whose kept data (all members, each of :func:`kept_shape`
     ``shape``) would not fit the memory budget, before any member runs:
     ``members x rows | reductions x states x nodes`` float64 numbers,
-    ``copies`` times (the chunks' results and the array they are gathered into; a result with
-    one node adds the labelled copy that drops the node axis).
+    ``copies`` times (the chunks' results and the array they are gathered into; 1 for traces,
+    which the chunks write into the result's buffer; the labelled result is a view of it).
 
     Examples
     --------
@@ -219,16 +255,15 @@ def check_kept(exploration, shape: tuple[int, ...], n_members: int, copies: int 
     ...     name="e", space=ExplorationAxis(parameter="a", domain=Range(lo=0, hi=1, n=1000)))
     >>> os.environ["BRAINSPEC_MEMORY_LIMIT"] = "100 MB"
     >>> e = exp.explorations["e"]
-    >>> check_kept(e, kept_shape(e, plan_of(exp, batch=1)), 1000)
+    >>> check_kept(e, kept_shape(e, plan_of(exp, batch=1)), 1000, copies=1)
     Traceback (most recent call last):
     ...
-    brainspec.errors.SpecError: the traces exploration 'e' keeps (1000 members x 81920 rows x 1 state variable x 1 node, gathered from its chunks) would need 2.0 GB, more than the memory budget of 100.0 MB
+    brainspec.errors.SpecError: the traces exploration 'e' keeps (1000 members x 81920 rows x 1 state variable x 1 node, gathered from its chunks) would need 655.4 MB, more than the memory budget of 100.0 MB
       hint: keep=['mean', 'std'] (or other reductions) streams statistics instead of traces, a larger subsample keeps fewer rows, run(store='sweep.zarr') writes each chunk to disk, or raise $BRAINSPEC_MEMORY_LIMIT (now 100 MB)
     >>> del os.environ["BRAINSPEC_MEMORY_LIMIT"]
     """
     inner, n_states, n_nodes = shape
     noun = "row" if exploration.keeps_trace else "reduction"
-    copies += n_nodes == 1
     nbytes = array_bytes((n_members, inner, n_states, n_nodes), 8 * copies)
     sizes = dimensions(
         (n_members, "member"), (inner, noun), (n_states, "state variable"), (n_nodes, "node")

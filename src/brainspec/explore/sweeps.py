@@ -179,6 +179,8 @@ def members_of(experiment, exploration) -> Members:
             if axis.parameter is not None
             else ("state_variable" if axis.state_variable is not None else "integration")
         )
+        if axis.per_node:
+            _check_per_node(experiment, exploration, axis)
         axis_values.append(np.asarray(axis.values(), dtype=float))
     targets = list(kinds)
     if exploration.mode == "zip":
@@ -191,7 +193,7 @@ def members_of(experiment, exploration) -> Members:
             )
         values = dict(zip(targets, axis_values, strict=True))
         coords = {"member": tuple(range(lengths.pop()))}
-        coords.update({t: tuple(v) for t, v in values.items()})
+        coords.update({t: tuple(v) for t, v in values.items() if v.ndim == 1})
         zipped = Members(("member",), (len(axis_values[0]),), values, kinds, coords)
         return _replicated(zipped, exploration.replicates)
     grids = np.meshgrid(*axis_values, indexing="ij")
@@ -201,16 +203,39 @@ def members_of(experiment, exploration) -> Members:
     return _replicated(members, exploration.replicates)
 
 
+def _check_per_node(experiment, exploration, axis) -> None:
+    """An axis with a value per node: a model parameter, a zip's axis, one value per node."""
+    name, n_nodes = axis.target, experiment.network.number_of_nodes
+    if name not in experiment.dynamics.parameters:
+        raise SpecError(
+            f"exploration '{exploration.name}': '{name}' has values per node, but only a model "
+            "parameter takes one value per node",
+            hint="give coupling, stimulus and speed axes one number per member",
+        )
+    if exploration.mode != "zip":
+        raise SpecError(
+            f"exploration '{exploration.name}': the axis '{name}' has values per node, which "
+            "a product cannot grid",
+            hint="use mode: zip (each member's list of node values is one point)",
+        )
+    if len(axis.explored_values[0]) != n_nodes:
+        raise SpecError(
+            f"exploration '{exploration.name}': '{name}' has {len(axis.explored_values[0])} "
+            f"values per member but the network has {n_nodes} nodes",
+            hint="give one value per node",
+        )
+
+
 def _replicated(members: Members, replicates: int) -> Members:
     """``members`` with a last ``replicate`` dimension of ``replicates`` (none for 1)."""
     if replicates == 1:
         return members
-    values = {t: np.repeat(v, replicates) for t, v in members.values.items()}
+    values = {t: np.repeat(v, replicates, axis=0) for t, v in members.values.items()}
     values["replicate"] = np.tile(np.arange(replicates, dtype=float), members.size)
     coords = {**members.coords, "replicate": tuple(range(replicates))}
     if members.dims == ("member",):  # a zip's axes stay coordinates of its member dim
         coords = {"member": members.coords["member"], "replicate": coords["replicate"]}
-        coords |= {t: members.coords[t] for t in members.values}
+        coords |= {t: members.coords[t] for t in members.values if t in members.coords}
     kinds = {**members.kinds, "replicate": "replicate"}
     return Members((*members.dims, "replicate"), (*members.shape, replicates), values, kinds,
                    coords)  # fmt: skip

@@ -226,6 +226,11 @@ def network_to_tvb(network):
     SpecError
         A network in units other than mm and ms (TVB's).
 
+    Warns
+    -----
+    UserWarning
+        A network whose delays interpolate (``delays="interpolate"``): TVB rounds them.
+
     Examples
     --------
     >>> from brainspec.schema import Network
@@ -239,6 +244,13 @@ def network_to_tvb(network):
             f"network in {network.distance_unit} and {network.time_unit}: TVB's connectivities "
             "are in mm and ms",
             hint="convert the lengths to mm and the speed to mm/ms",
+        )
+    if network.delays != "round":
+        warnings.warn(
+            f"network.delays is '{network.delays}' but TVB rounds every delay to whole steps: "
+            "a TVB simulation of this connectivity reads its delays as delays='round' does",
+            UserWarning,
+            stacklevel=2,
         )
     module = tvb_module("connectivity")
     n = network.number_of_nodes

@@ -232,6 +232,12 @@ def experiment_to_tvb(experiment):
     for part in ("stimuli", "explorations", "continuations"):
         if getattr(experiment, part):
             raise SpecError(f"experiment with {part}: TVB's Simulator has none to convert to")
+    if experiment.network.delays != "round":
+        raise SpecError(
+            f"network.delays is '{experiment.network.delays}': TVB's Simulator rounds every "
+            "delay to whole steps",
+            hint="set network.delays = 'round' to convert (the delays then read as TVB's)",
+        )
     integ = experiment.integration
     if integ.transient_time:
         raise SpecError(

@@ -90,7 +90,7 @@ _INTEGRATION_MAPPED = {
 }  # fmt: skip
 _NETWORK_MAPPED = {
     "number_of_nodes", "parameters", "weights", "lengths", "nodes", "source", "centres",
-    "distance_unit", "time_unit",
+    "distance_unit", "time_unit", "delays",
 }  # fmt: skip
 _INDEXED = re.compile(r"\b(x_[ij])\[(\d+)\]")
 #: sections of an experiment whose settings an optimisation may free (``noise.sigma``)

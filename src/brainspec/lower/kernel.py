@@ -243,6 +243,8 @@ class KernelSpec:
     ``method`` is a fixed-step method name (see :mod:`brainspec.integrators.methods`) or ``"map"``
     for discrete systems; ``noise`` is ``"none"``, ``"additive"`` or ``"multiplicative"`` and
     ``noise_states`` the indices of the noisy states; ``clamp`` holds ``(state index, lo, hi)``.
+    ``delays`` is how a network's coupling reads its delayed states (``"round"`` or
+    ``"interpolate"``, :attr:`brainspec.schema.Network.delays`): the compiled drivers differ.
     """
 
     program: Program
@@ -252,6 +254,7 @@ class KernelSpec:
     clamp: tuple[tuple[int, float, float], ...] = ()
     coupling: CouplingProgram | None = None
     stimuli: tuple[StimulusTerm, ...] = ()
+    delays: str = "round"
 
     @cached_property
     def key(self) -> str:

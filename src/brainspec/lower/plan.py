@@ -65,6 +65,11 @@ class NetworkArrays:
     ``horizon = max delay + 1`` steps of the coupling variables. ``coupling_params`` is
     ``(n_coupling_parameters, n_batch)``; ``stimulus_params`` one ``(n, n_batch)`` array per
     stimulus and ``stimulus_weights`` ``(n_stimuli, n_nodes)``.
+
+    ``fractions`` ``(n_edges, n_batch)`` (``Network(delays="interpolate")``; None: rounded
+    delays) are the fractional parts ``f`` of the delays ``d = k + f`` (``k`` in ``delays``):
+    an edge reads ``(1 - f) * H[n - k] + f * H[n - k - 1]``, so the history keeps one more
+    step, ``horizon = max delay + 2``.
     """
 
     n_nodes: int
@@ -76,16 +81,24 @@ class NetworkArrays:
     coupling_params: np.ndarray
     stimulus_params: list[np.ndarray]
     stimulus_weights: np.ndarray
+    fractions: np.ndarray | None = None
 
     @property
     def horizon(self) -> int:
-        """Rows of history needed: the longest delay plus one."""
-        return int(self.delays.max()) + 1 if self.delays.size else 1
+        """Rows of history needed: the longest delay plus one (plus two with ``fractions``)."""
+        extra = 1 if self.fractions is None else 2
+        return int(self.delays.max()) + extra if self.delays.size else 1
 
 
 @dataclass
 class RunPlan:
-    """Arrays and sizes for one batched integration (see the module docstring)."""
+    """Arrays and sizes for one batched integration (see the module docstring).
+
+    ``recorded`` are the indices of the states the trace keeps (``StateVariable.record``; None:
+    every state); ``trace_out`` is where the :class:`Recorder` writes them, a
+    ``recorded_shape()`` array (e.g. an exploration's result buffer), made by the Recorder when
+    None. ``sink`` receives every chunk's rows of all states as they are made.
+    """
 
     kernel: KernelSpec
     x0: np.ndarray
@@ -107,6 +120,8 @@ class RunPlan:
     network: NetworkArrays | None = None
     progress: Any = None
     sink: Any = None
+    recorded: tuple[int, ...] | None = None
+    trace_out: np.ndarray | None = None
 
     @property
     def n_records(self) -> int:
@@ -156,6 +171,12 @@ class RunPlan:
     def trace_shape(self) -> tuple[int, ...]:
         """``(n_records, n_states, n_nodes, n_batch)``."""
         return (self.n_records, self.x0.shape[0], *self.batch_shape)
+
+    def recorded_shape(self) -> tuple[int, ...]:
+        """``(n_records, n_recorded, n_nodes, n_batch)``: the trace of the :attr:`recorded`
+        states only."""
+        n_states = self.x0.shape[0] if self.recorded is None else len(self.recorded)
+        return (self.n_records, n_states, *self.batch_shape)
 
     def chunk_steps(self) -> int:
         """Steps per chunk so that a chunk of trace or noise stays near CHUNK_ELEMENTS numbers
@@ -297,9 +318,11 @@ def check_trace(
     per_row: int = 0,
     what: str = "the trace of the run",
     fix: str = TRACE_FIX,
+    shape: tuple[int, ...] | None = None,
 ) -> None:
-    """Refuse (:class:`~brainspec.errors.SpecError`) a trace of ``plan.trace_shape()`` that would
-    not fit the memory budget (:mod:`brainspec.budget`), before it is allocated.
+    """Refuse (:class:`~brainspec.errors.SpecError`) a trace of ``shape`` (default
+    ``plan.trace_shape()``) that would not fit the memory budget (:mod:`brainspec.budget`),
+    before it is allocated.
 
     ``per_number`` bytes are counted per recorded number (8: the float64 trace; more where the
     caller also makes copies of it) and ``per_row`` per row (8 for an array of times). A batch of
@@ -318,7 +341,7 @@ def check_trace(
       hint: fewer recorded steps: a shorter duration, a larger step_size or a longer transient_time (integrated but not recorded), or raise $BRAINSPEC_MEMORY_LIMIT (now 8 GB)
     >>> del os.environ["BRAINSPEC_MEMORY_LIMIT"]
     """
-    shape = plan.trace_shape()
+    shape = plan.trace_shape() if shape is None else shape
     nbytes = array_bytes(shape, per_number) + int(shape[0]) * per_row
     rows, n_states, n_nodes, batch = shape
     sizes = [(rows, "row"), (n_states, "state variable"), (n_nodes, "node")]
@@ -342,41 +365,69 @@ def time_chunks(plan: RunPlan) -> Iterator[tuple[int, int]]:
 class Recorder:
     """Where a backend writes the recorded rows, chunk by chunk.
 
-    Without a ``plan.sink`` the rows go straight into one trace array (:attr:`trace`); with a
-    sink (explorations that keep reductions) each chunk's rows go to ``sink(first_row, rows)``
-    and only one chunk is ever in memory.
+    The rows of the :attr:`~RunPlan.recorded` states go into one trace array (:attr:`trace`:
+    ``plan.trace_out``, or one the Recorder makes when there is no ``plan.sink``). When every
+    state is recorded the backend writes straight into it (:meth:`rows` hands out views of
+    it); otherwise it writes a chunk of all states, and :meth:`done` hands that to the sink
+    (observations read every state) before the recorded states are copied into the trace. With
+    a sink and no ``trace_out`` (explorations that keep reductions) only one chunk is ever in
+    memory.
 
     Examples
     --------
     >>> import numpy as np
     >>> from types import SimpleNamespace
-    >>> plan = SimpleNamespace(n_transient=2, sink=None, trace_shape=lambda: (3, 1, 1, 1))
+    >>> plan = SimpleNamespace(n_transient=2, sink=None, trace_shape=lambda: (3, 2, 1, 1),
+    ...                        recorded=(1,), trace_out=None)
     >>> rec = Recorder(plan)
     >>> skip, rows = rec.rows(0, 4)  # steps 0..3: steps 0, 1 are the transient
     >>> skip, rows.shape
-    (2, (2, 1, 1, 1))
+    (2, (2, 2, 1, 1))
+    >>> rows[...] = [[[[1.0]], [[2.0]]], [[[3.0]], [[4.0]]]]
+    >>> rec.done(0, skip, rows)
+    >>> rec.trace.shape, rec.trace[:2, :, 0, 0].tolist()
+    ((3, 1, 1, 1), [[2.0], [4.0]])
     """
 
     def __init__(self, plan: RunPlan):
         self.plan = plan
         self.shape = plan.trace_shape()
-        if plan.sink is None:
-            check_trace(plan)
-        self.trace = np.empty(self.shape) if plan.sink is None else None
+        self.keep = getattr(plan, "recorded", None)
+        if self.keep is not None and len(self.keep) == self.shape[1]:
+            self.keep = None if tuple(self.keep) == tuple(range(self.shape[1])) else self.keep
+        trace = getattr(plan, "trace_out", None)
+        if trace is None and plan.sink is None:
+            n_kept = self.shape[1] if self.keep is None else len(self.keep)
+            kept = (self.shape[0], n_kept, *self.shape[2:])
+            check_trace(plan, shape=kept)
+            trace = np.empty(kept)
+        self.trace = trace
+        self.direct = trace is not None and self.keep is None and trace.flags.c_contiguous
 
     def rows(self, start: int, count: int) -> tuple[int, np.ndarray]:
         """``(skip, rows)``: the chunk's first ``skip`` steps are transient; ``rows`` receives
-        the state after each later step of the chunk."""
+        the state after each later step of the chunk (C-contiguous, every state)."""
         skip = min(count, max(0, self.plan.n_transient - start))
         first = start + skip - self.plan.n_transient
-        if self.trace is not None:
+        if self.direct:
             return skip, self.trace[first : first + count - skip]
         return skip, np.empty((count - skip, *self.shape[1:]))
 
     def done(self, start: int, skip: int, rows: np.ndarray) -> None:
-        """Hand a finished chunk's rows to the sink (nothing to do without one)."""
-        if self.plan.sink is not None and len(rows):
-            self.plan.sink(start + skip - self.plan.n_transient, rows)
+        """Hand a finished chunk's rows to the sink, then keep its recorded states."""
+        if not len(rows):
+            return
+        first = start + skip - self.plan.n_transient
+        if self.plan.sink is not None:
+            self.plan.sink(first, rows)
+        if self.trace is None or self.direct:
+            return
+        target = self.trace[first : first + len(rows)]
+        if self.keep is None:
+            target[...] = rows
+            return
+        for j, s in enumerate(self.keep):  # state by state: no temporary copy of the chunk
+            target[:, j] = rows[:, s]
 
 
 class ColouredNoise:

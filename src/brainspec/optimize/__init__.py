@@ -1,11 +1,14 @@
 """Fitting models to data: the free parameters of an experiment tuned so that its observations
-match targets (empirical FC, a spectrum, any observation), by a search whose every generation
-runs as one exploration.
+match targets (empirical FC, a spectrum, any observation), by a gradient-free search whose
+every generation runs as one exploration (CMA-ES, TPE), or by gradients through the whole
+simulation on jax (Adam).
 
 :func:`run_optimization` runs an experiment's :class:`~brainspec.schema.Optimization` (what
-``experiment.run()`` does for each of them); :class:`CMAES` and :func:`minimize` are the
-CMA-ES it uses (:mod:`brainspec.optimize.cma`), usable on their own; :func:`loss` is the loss
-of one observation against its data.
+``experiment.run()`` does for each of them, in :func:`run_order`); :func:`search` is its
+gradient-free half (:mod:`brainspec.optimize.generations`), :class:`SearchSpace` the free
+parameters as one search vector; :class:`CMAES` and :func:`minimize` are the CMA-ES it uses
+(:mod:`brainspec.optimize.cma`), usable on their own; :func:`loss` is the loss of one
+observation against its data.
 
 Examples
 --------
@@ -15,6 +18,11 @@ True
 """
 
 from brainspec.optimize.cma import CMAES, minimize
-from brainspec.optimize.fit import loss, run_optimization, target_data, with_values
+from brainspec.optimize.fit import loss, run_optimization, run_order, target_data, with_values
+from brainspec.optimize.generations import search
+from brainspec.optimize.search import SearchSpace
 
-__all__ = ["CMAES", "loss", "minimize", "run_optimization", "target_data", "with_values"]
+__all__ = [
+    "CMAES", "SearchSpace", "loss", "minimize", "run_optimization", "run_order", "search",
+    "target_data", "with_values",
+]  # fmt: skip

@@ -1,14 +1,14 @@
-"""Running an optimisation: every generation of candidates is one exploration of the experiment.
+"""Running an optimisation: the checks, the targets' data, the loss, the order of stages.
 
 :func:`run_optimization` checks the optimisation against its experiment (free parameters as
 exploration axes name them, targets' observations, the data's node count), reads the targets'
-data (arrays, or dataset references through :func:`brainspec.datasets.load`), and runs CMA-ES
-(:mod:`brainspec.optimize.cma`) in the free parameters' search space: each generation's
-candidates are the members of one ``zip`` exploration, so a generation runs batched on the
-local cores (or a Dask ``client``'s), each member's observations streamed as it runs. A
-member's loss is the weighted sum of its targets' losses (:func:`loss`); a member that failed
-(non-finite) ranks last. Members draw the noise of the experiment's single run (common random
-numbers): the objective is the same function of the parameters in every generation.
+data (arrays, or dataset references through :func:`brainspec.datasets.load`), sets the values
+of the optimisation it starts from, and runs its method: CMA-ES or TPE by
+:func:`~brainspec.optimize.generations.search` (each generation one exploration), Adam by
+:func:`~brainspec.optimize.gradient.run_adam` (gradients through the simulation on jax). A
+member's loss is the weighted sum of its targets' losses (:func:`loss`). Members draw the
+noise of the experiment's single run (common random numbers): the objective is the same
+function of the parameters in every evaluation.
 
 Examples
 --------
@@ -18,21 +18,13 @@ Examples
 
 from __future__ import annotations
 
-import logging
-import time
-
 import numpy as np
-import xarray as xr
 
 from brainspec.errors import SpecError, did_you_mean
-from brainspec.optimize.cma import CMAES
 
-__all__ = ["GENERATION", "check", "loss", "run_optimization", "target_data", "with_values"]
-
-log = logging.getLogger(__name__)
-
-#: the name of the exploration each generation runs as
-GENERATION = "_generation"
+__all__ = [
+    "check", "loss", "run_optimization", "run_order", "set_values", "target_data", "with_values",
+]  # fmt: skip
 
 
 def loss(kind: str, simulated, target) -> float:
@@ -181,9 +173,10 @@ def check(experiment, name: str) -> None:
             )
 
 
-def with_values(experiment, values: dict[str, float]):
-    """A copy of ``experiment`` with ``values`` (named as exploration axes name them) set,
-    without its explorations, continuations and optimisations.
+def with_values(experiment, values: dict):
+    """A copy of ``experiment`` with ``values`` (named as exploration axes name them; a model
+    parameter's value may be a list, one per node) set, without its explorations,
+    continuations and optimisations.
 
     Examples
     --------
@@ -192,33 +185,26 @@ def with_values(experiment, values: dict[str, float]):
     >>> with_values(SimulationExperiment(dynamics=d), {"k": 2.5}).dynamics.parameters["k"].value
     2.5
     """
-    out = experiment.model_copy(deep=True)
+    out = set_values(experiment.model_copy(deep=True), values)
     out.explorations, out.continuations, out.optimizations = {}, {}, {}
-    for name, value in values.items():
-        value = float(value)
-        if name == "network.conduction_speed":
-            out.network.conduction_speed = value
-        elif name.startswith("coupling."):
-            out.coupling.parameters[name.removeprefix("coupling.")].value = value
-        elif name.startswith("stimulus."):
-            _, key, parameter = name.split(".", 2)
-            out.stimuli[key].parameters[parameter].value = value
-        else:
-            out.dynamics.parameters[name].value = value
     return out
 
 
-def _generation(experiment, names, values: np.ndarray):
-    """``experiment`` with one exploration whose members are the rows of ``values``."""
-    from brainspec.schema.exploration import Exploration, ExplorationAxis
-
-    trial = with_values(experiment, {})
-    axes = [
-        ExplorationAxis(parameter=p, explored_values=values[:, i].tolist())
-        for i, p in enumerate(names)
-    ]
-    trial.explorations[GENERATION] = Exploration(space=axes, mode="zip", keep=[])
-    return trial
+def set_values(experiment, values: dict):
+    """Set ``values`` (see :func:`with_values`) in ``experiment`` itself; returns it."""
+    for name, value in values.items():
+        value = np.asarray(value, dtype=float)
+        value = float(value) if value.ndim == 0 else value.tolist()
+        if name == "network.conduction_speed":
+            experiment.network.conduction_speed = value
+        elif name.startswith("coupling."):
+            experiment.coupling.parameters[name.removeprefix("coupling.")].value = value
+        elif name.startswith("stimulus."):
+            _, key, parameter = name.split(".", 2)
+            experiment.stimuli[key].parameters[parameter].value = value
+        else:
+            experiment.dynamics.parameters[name].value = value
+    return experiment
 
 
 def run_optimization(
@@ -229,13 +215,18 @@ def run_optimization(
     client=None,
     progress: bool | None = None,
     seed: int | None = None,
+    previous: dict | None = None,
 ):
     """Run optimisation ``name`` of ``experiment``; returns an
     :class:`~brainspec.results.OptimizationResult` (its ``best_result`` is left for the
     caller: :meth:`SimulationExperiment.run` fills it).
 
     ``seed`` is the noise seed when the experiment sets none (the one its single run drew);
-    ``client`` runs each generation's chunks on a Dask cluster.
+    ``client`` runs each generation's chunks on a Dask cluster; ``previous`` holds the
+    results of the optimisations run before (the one ``start_from`` names must be there:
+    :func:`run_order` gives an order in which it is). CMA-ES and TPE run
+    :func:`~brainspec.optimize.generations.search`, Adam
+    :func:`~brainspec.optimize.gradient.run_adam`.
 
     Examples
     --------
@@ -255,97 +246,72 @@ def run_optimization(
     (15, True)
     """
     from brainspec.engine.run import noise_seed
-    from brainspec.explore.execute import run_exploration
-    from brainspec.results import OptimizationResult
 
     optimization = _optimization(experiment, name)
     check(experiment, name)
-    data = target_data(experiment, name)
-    if seed is None:  # one seed for every generation: the same noise in every evaluation
+    if seed is None:  # one seed for every evaluation: the same noise in every one
         seed = noise_seed(experiment)
-    names = list(optimization.free_parameters)
-    free = [optimization.free_parameters[p] for p in names]
-    targets = optimization.targets
+    starts_from = {}
+    if optimization.start_from is not None:
+        before = (previous or {}).get(optimization.start_from)
+        if before is None:
+            raise SpecError(
+                f"optimization '{name}' starts from '{optimization.start_from}', which has "
+                "not run",
+                hint="run the experiment (it orders its optimisations), or pass previous=",
+            )
+        experiment = experiment.model_copy(deep=True)
+        set_values(experiment, before.best)
+        starts_from = {p: v for p, v in before.best.items() if p in optimization.free_parameters}
+    if optimization.method == "adam":
+        from brainspec.optimize.gradient import run_adam
 
-    def values_of(z: np.ndarray) -> np.ndarray:
-        return np.array([[p.from_search(float(v)) for p, v in zip(free, row, strict=True)]
-                         for row in np.atleast_2d(z)])  # fmt: skip
+        return run_adam(experiment, name, seed=seed, progress=progress, starts_from=starts_from)
+    from brainspec.optimize.generations import search
 
-    es = CMAES(
-        [p.to_search(p.value) for p in free],
-        optimization.sigma,
-        population=optimization.population_size,
-        seed=optimization.seed,
-    )
-    rows: dict[str, list] = {k: [] for k in ("loss", "best_loss", "target_loss",
-                                             "population_loss", "mean", "sigma", "wall_time")}  # fmt: skip
-    weights = np.array([t.weight for t in targets.values()])
-    start = time.perf_counter()
-    best_total = np.inf
-    for step in range(optimization.max_steps):
-        z = es.ask()
-        values = values_of(z)
-        swept = run_exploration(
-            _generation(experiment, names, values), GENERATION,
-            backend=backend, client=client, progress=progress, seed=seed,
-        )  # fmt: skip
-        per_target = np.empty((es.population, len(targets)))
-        for j, (key, target) in enumerate(targets.items()):
-            observed = swept.observations.get(target.observation)
-            for i in range(es.population):
-                if observed is None:  # the observation failed for every member
-                    per_target[i, j] = np.nan
-                    continue
-                member = observed.isel({observed.dims[0]: i}).values
-                per_target[i, j] = loss(target.loss, member, data[key])
-        total = per_target @ weights
-        total = np.where(np.isfinite(total), total, np.inf)
-        es.tell(z, total)
-        best = int(np.argmin(total))
-        best_total = min(best_total, float(total[best]))
-        rows["loss"].append(float(total[best]))
-        rows["best_loss"].append(best_total)
-        rows["target_loss"].append(per_target[best])
-        rows["population_loss"].append(total)
-        rows["mean"].append(values_of(es.mean)[0])
-        rows["sigma"].append(es.sigma)
-        rows["wall_time"].append(time.perf_counter() - start)
-        log.info("optimization %s: step %d, loss %.6g (best %.6g), sigma %.3g",
-                 name, step, total[best], best_total, es.sigma)  # fmt: skip
-    if not np.isfinite(es.best_f):
-        log.warning("optimization %s: no member had a finite loss", name)
-    best_values = dict(zip(names, values_of(es.best_x)[0].tolist(), strict=True))
-    history = xr.Dataset(
-        {
-            "loss": ("step", rows["loss"]),
-            "best_loss": ("step", rows["best_loss"]),
-            "target_loss": (("step", "target"), np.array(rows["target_loss"])),
-            "population_loss": (("step", "member"), np.array(rows["population_loss"])),
-            "mean": (("step", "parameter"), np.array(rows["mean"])),
-            "sigma": ("step", rows["sigma"]),
-            "wall_time": ("step", rows["wall_time"], {"units": "s"}),
-        },
-        coords={"step": np.arange(optimization.max_steps), "target": list(targets),
-                "observation": ("target", [t.observation for t in targets.values()]),
-                "parameter": names},
-        attrs={"optimization": name, "method": optimization.method,
-               "seed": -1 if optimization.seed is None else optimization.seed},
-    )  # fmt: skip
-    best_experiment = with_values(experiment, best_values)
-    _same_noise(best_experiment, seed)
-    return OptimizationResult(
-        name=name, best=best_values, loss=float(es.best_f), history=history, targets=data,
-        best_experiment=best_experiment,
-    )  # fmt: skip
+    return search(experiment, name, backend=backend, client=client, progress=progress,
+                  seed=seed, starts_from=starts_from)  # fmt: skip
 
 
-def _same_noise(experiment, seed) -> None:
-    """Give ``experiment`` the noise seed the fit ran with, so that its run is the best
-    member's."""
-    integ = experiment.integration
-    if seed is None:
-        return
-    if integ.noise is not None and integ.noise.seed is None and integ.seed is None:
-        integ.noise.seed = int(seed)
-    elif integ.noise is None and integ.initial_conditions == "random" and integ.seed is None:
-        integ.seed = int(seed)
+def run_order(experiment) -> list[str]:
+    """The experiment's optimisations in an order that runs each after the one it starts
+    from (:class:`~brainspec.errors.SpecError` for an unknown name or a cycle).
+
+    Examples
+    --------
+    >>> from brainspec import Dynamics, SimulationExperiment
+    >>> from brainspec.schema import FreeParameter, Optimization, Target
+    >>> d = Dynamics(state_variables={"x": {"equation": "-k*x"}}, parameters={"k": {"value": 1}})
+    >>> exp = SimulationExperiment(dynamics=d)
+    >>> spec = dict(free_parameters={"k": FreeParameter(value=1.0)},
+    ...             targets={"x": Target(observation="x", data=[[1.0]])})
+    >>> exp.optimizations["regional"] = Optimization(**spec, start_from="global")
+    >>> exp.optimizations["global"] = Optimization(**spec)
+    >>> run_order(exp)
+    ['global', 'regional']
+    """
+    names = list(experiment.optimizations)
+    order: list[str] = []
+
+    def visit(name: str, path: tuple) -> None:
+        if name in order:
+            return
+        if name in path:
+            raise SpecError(
+                "optimizations start from each other in a cycle: " + " -> ".join((*path, name)),
+                hint="one optimisation of the chain must start from its own values",
+            )
+        before = experiment.optimizations[name].start_from
+        if before is not None:
+            if before not in experiment.optimizations:
+                raise SpecError(
+                    f"optimization '{name}': start_from '{before}' is not an optimisation of "
+                    f"the experiment{did_you_mean(before, names)}",
+                    hint="name another entry of experiment.optimizations",
+                )
+            visit(before, (*path, name))
+        order.append(name)
+
+    for name in names:
+        visit(name, ())
+    return order

@@ -28,6 +28,7 @@ state_variables:
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 from brainspec.io.tvbo_expressions import to_tvbo as expression_to_tvbo
@@ -110,7 +111,15 @@ _INTEGRATION = (
 
 def experiment_tvbo_data(exp) -> dict[str, Any]:
     """The plain data of an experiment in TVB-O's dialect: the model, the coupling nested in
-    the network, continuations with ``free_parameters`` as a list, kept sections in place."""
+    the network, continuations with ``free_parameters`` as a list, kept sections in place.
+    A network with ``delays: interpolate`` is written so, with a warning: TVB rounds delays."""
+    if exp.network.delays != "round":
+        warnings.warn(
+            f"network.delays is '{exp.network.delays}': TVB-O's simulations on TVB round every "
+            f"delay to whole steps (the file keeps delays: {exp.network.delays} for brainspec)",
+            UserWarning,
+            stacklevel=2,
+        )
     data = exp.to_data()
     extensions = data.pop("extensions", {})
     data.pop("model", None)

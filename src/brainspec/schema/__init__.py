@@ -24,9 +24,10 @@ from brainspec.schema.experiment import Integration, Noise, SimulationExperiment
 from brainspec.schema.exploration import Exploration, ExplorationAxis
 from brainspec.schema.network import Coupling, Network, Node, Stimulus
 from brainspec.schema.observation import Observation
-from brainspec.schema.optimization import FreeParameter, Optimization, Target
+from brainspec.schema.optimization import FIC, FreeParameter, Optimization, Target
 
 __all__ = [
+    "FIC",
     "Continuation",
     "Coupling",
     "CouplingInput",

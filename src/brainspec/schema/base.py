@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-from typing import Any
+from typing import Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
@@ -32,6 +32,7 @@ from brainspec.errors import SpecError
 
 __all__ = [
     "BEHAVIOUR",
+    "QuietDefaults",
     "SpecModel",
     "behaviour",
     "data_of",
@@ -188,6 +189,20 @@ class SpecModel(BaseModel):
                 continue
             out[name] = value
         return out
+
+
+class QuietDefaults(SpecModel):
+    """A spec class whose ``QUIET`` fields are left out of its data while they hold their
+    default, so that a file says them only when they are used."""
+
+    QUIET: ClassVar[tuple[str, ...]] = ()
+
+    def to_data(self) -> dict[str, Any]:
+        data = super().to_data()
+        for name in self.QUIET:
+            if getattr(self, name) == type(self).model_fields[name].default:
+                data.pop(name, None)
+        return data
 
 
 #: ``id -> (object, its data)`` while a :func:`reading` block is open in this thread or task

@@ -20,7 +20,7 @@ from pydantic import Field, field_validator, model_validator
 
 from brainspec.errors import SpecError
 from brainspec.integrators.methods import Method, method
-from brainspec.schema.base import SpecModel, behaviour
+from brainspec.schema.base import QuietDefaults, SpecModel, behaviour
 from brainspec.schema.continuation import Continuation
 from brainspec.schema.dynamics import Dynamics, Equation
 from brainspec.schema.exploration import Exploration
@@ -37,21 +37,7 @@ NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 _DERIVED_INTEGRATION_KEYS = ("number_of_stages", "intermediate_expressions", "update_expression")
 
 
-class _QuietDefaults(SpecModel):
-    """A spec class whose ``QUIET`` fields are left out of its data while they hold their
-    default, so that a file says them only when they are used."""
-
-    QUIET: ClassVar[tuple[str, ...]] = ()
-
-    def to_data(self) -> dict[str, Any]:
-        data = super().to_data()
-        for name in self.QUIET:
-            if getattr(self, name) == type(self).model_fields[name].default:
-                data.pop(name, None)
-        return data
-
-
-class Noise(_QuietDefaults):
+class Noise(QuietDefaults):
     """Noise ``dX = f dt + g dW``: additive (``g = intensity``) or multiplicative (``expression``).
 
     ``intensity`` is sigma, one value for every target or a value per state variable; ``targets``
@@ -149,7 +135,7 @@ class IntermediateExpression(SpecModel):
     conditional: bool = False
 
 
-class Integration(_QuietDefaults):
+class Integration(QuietDefaults):
     """How to integrate: method, step, duration, tolerances (adaptive methods), noise.
 
     Fixed-step methods are ``Euler``, ``Heun`` (default) and ``RK4``; adaptive ones ``dopri5``,

@@ -26,6 +26,8 @@ class ExplorationAxis(SpecModel):
     ``parameter`` names a model parameter, a coupling parameter as ``coupling.<name>`` or a
     stimulus parameter as ``stimulus.<stimulus>.<name>``; ``integration: step_size`` sweeps the
     integration step (members then have different time grids, so such a sweep keeps reductions).
+    A model parameter's ``explored_values`` may also be one list per member, a value per node
+    (:attr:`per_node`; a ``zip`` exploration's axis, as a fit's generations are).
 
     Examples
     --------
@@ -33,12 +35,14 @@ class ExplorationAxis(SpecModel):
     [0.5, 1.0, 2.0]
     >>> ExplorationAxis(parameter="k", domain=Range(lo=0, hi=1, n=3)).values()
     [0.0, 0.5, 1.0]
+    >>> ExplorationAxis(parameter="k", explored_values=[[1, 2], [3, 4]]).per_node
+    True
     """
 
     parameter: str | None = None
     state_variable: str | None = None
     integration: Literal["step_size"] | None = None
-    explored_values: list[float] | None = None
+    explored_values: list[float] | list[list[float]] | None = None
     domain: Range | None = None
 
     @model_validator(mode="after")
@@ -52,7 +56,24 @@ class ExplorationAxis(SpecModel):
             raise SpecError("give exactly one of explored_values or domain")
         if self.explored_values is not None and not self.explored_values:
             raise SpecError("explored_values is empty")
+        if self.per_node:
+            if self.parameter is None:
+                raise SpecError(
+                    "explored_values per node are for a model parameter",
+                    hint="give the initial values or step sizes as a list of numbers",
+                )
+            if len({len(v) for v in self.explored_values}) != 1:
+                raise SpecError(
+                    f"explored_values of '{self.parameter}' per node have different lengths",
+                    hint="give every member one value per node of the network",
+                )
         return self
+
+    @property
+    def per_node(self) -> bool:
+        """Whether each member's value is a list, one value per node."""
+        values = self.explored_values
+        return bool(values) and isinstance(values[0], list)
 
     @property
     def target(self) -> str:

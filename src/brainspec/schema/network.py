@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any, ClassVar
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError
-from brainspec.schema.base import SpecModel, behaviour
+from brainspec.schema.base import QuietDefaults, SpecModel, behaviour
 from brainspec.schema.dynamics import Parameter
 from brainspec.schema.ontology import Curie, Iri
 
@@ -67,13 +67,24 @@ def _check_matrix(name: str, matrix: Matrix, n: int, *, non_negative: bool) -> N
                 raise SpecError(f"{name}[{i}][{j}] is negative ({value}); lengths are >= 0")
 
 
-class Network(SpecModel):
+class Network(QuietDefaults):
     """The network the dynamics run on; by default one node.
 
     ``weights`` and ``lengths`` (tract lengths, in ``distance_unit``) are ``n x n``;
     ``centres`` is ``n x 3``. Delays are ``rint(length / conduction_speed / dt)`` steps. Leaving
     out ``number_of_nodes`` takes it from the matrices; labels come from ``nodes``.
+
+    ``delays`` says how an edge reads its delayed state: ``"round"`` (TVB's) at ``rint(d)``
+    steps back, ``d = length / conduction_speed / dt``; ``"interpolate"`` linearly between the
+    steps ``k = floor(d)`` and ``k + 1`` back, ``(1 - f) * x(n - k) + f * x(n - k - 1)`` with
+    ``f = d - k``: the same numbers on every backend, continuous in the conduction speed (so it
+    has a gradient), and equal to ``"round"`` where ``d`` is a whole number. TVB only rounds.
+
+    >>> Network(weights=[[0, 1], [1, 0]], lengths=[[0, 9], [9, 0]], delays="interpolate").delays
+    'interpolate'
     """
+
+    QUIET: ClassVar[tuple[str, ...]] = ("delays",)  # written only when it interpolates
 
     FIELD_HINTS: ClassVar[dict[str, str]] = {
         "conduction_speed": "the conduction speed is a network parameter, set "
@@ -86,6 +97,7 @@ class Network(SpecModel):
     number_of_nodes: Annotated[int, Field(ge=1)] | None = None
     distance_unit: str = "mm"
     time_unit: str = "ms"
+    delays: Literal["round", "interpolate"] = "round"
     weights: Matrix | None = None
     lengths: Matrix | None = None
     centres: list[list[float]] | None = None

@@ -25,7 +25,7 @@ from pydantic import Field, field_validator, model_validator
 from brainspec.errors import SpecError
 from brainspec.schema.base import SpecModel
 
-__all__ = ["LOSSES", "FreeParameter", "Optimization", "Target"]
+__all__ = ["FIC", "LOSSES", "FreeParameter", "Optimization", "Target"]
 
 #: the losses a target may use: ``correlation`` is 1 - Pearson's r (of the upper triangles of
 #: square matrices, of all values otherwise), ``rmse`` the root mean square difference
@@ -83,26 +83,35 @@ class FreeParameter(SpecModel):
                 raise SpecError(f"value {v} lies outside [{lo}, {hi}]")
         return self
 
-    def to_search(self, value: float) -> float:
-        """``value`` in the unbounded space the search works in."""
-        if self.transform == "sigmoid":
-            u = (value - self.lo) / (self.hi - self.lo)
-            return math.log(u / (1.0 - u))
-        if self.transform == "log":
-            return math.log(value)
-        return float(value)
+    def to_search(self, value):
+        """``value`` (a number or an array) in the unbounded space the search works in (a
+        sigmoid's bounds themselves go to a large finite number)."""
+        import numpy as np
 
-    def from_search(self, z: float) -> float:
-        """The parameter's value at the search-space point ``z`` (clipped to the bounds)."""
+        v = np.asarray(value, dtype=float)
         if self.transform == "sigmoid":
-            u = 0.5 * (1.0 + math.tanh(0.5 * z))  # the logistic function, without overflow
-            return self.lo + (self.hi - self.lo) * u
-        value = math.exp(min(z, 700.0)) if self.transform == "log" else float(z)
-        if self.lo is not None:
-            value = max(value, self.lo)
-        if self.hi is not None:
-            value = min(value, self.hi)
-        return value
+            u = np.clip((v - self.lo) / (self.hi - self.lo), 1e-15, 1.0 - 1e-15)
+            z = np.log(u / (1.0 - u))
+        elif self.transform == "log":
+            z = np.log(v)
+        else:
+            z = v
+        return float(z) if z.ndim == 0 else z
+
+    def from_search(self, z):
+        """The parameter's value at the search-space point ``z`` (a number or an array;
+        clipped to the bounds)."""
+        import numpy as np
+
+        z = np.asarray(z, dtype=float)
+        if self.transform == "sigmoid":
+            u = 0.5 * (1.0 + np.tanh(0.5 * z))  # the logistic function, without overflow
+            value = self.lo + (self.hi - self.lo) * u
+        else:
+            value = np.exp(np.minimum(z, 700.0)) if self.transform == "log" else z
+            if self.lo is not None or self.hi is not None:
+                value = np.clip(value, self.lo, self.hi)
+        return float(value) if value.ndim == 0 else value
 
 
 class Target(SpecModel):
@@ -172,16 +181,75 @@ class Target(SpecModel):
         return name, None if subject == "group" else subject, what
 
 
+class FIC(SpecModel):
+    """Feedback inhibition control (Deco et al. 2014, J Neurosci 34:7886): each region's
+    inhibitory weight ``parameter`` tuned so that the time average of its excitatory ``rate``
+    (a derived variable or state of the model) sits at ``target``, noise-free.
+
+    Every iteration integrates the experiment without noise for ``duration`` (in the
+    experiment's time unit, as ``integration.duration``), discards ``transient`` and averages
+    the rate over the rest; it stops when every region is within ``tolerance`` of the target
+    and its rate has settled (the two halves of the window agree within ``tolerance``), or
+    after ``max_iterations``. ``target`` and ``tolerance`` are in the rate's unit (Hz for
+    ReducedWongWangExcInh's ``H_e``). :func:`brainspec.optimize.fic` runs it; as one of an
+    optimisation's ``tuners`` it runs before every evaluation, at that evaluation's
+    parameters.
+
+    Examples
+    --------
+    >>> FIC().target, FIC().parameter, FIC().rate
+    (3.0, 'J_i', 'H_e')
+    >>> FIC(duration=500.0, transient=500.0)
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: FIC: transient (500.0) leaves nothing of duration (500.0) to average
+      hint: make duration longer than transient
+    """
+
+    target: Annotated[float, Field(allow_inf_nan=False)] = 3.0
+    tolerance: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 0.01
+    max_iterations: Annotated[int, Field(ge=1)] = 50
+    duration: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 2000.0
+    transient: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 1000.0
+    parameter: str = "J_i"
+    rate: str = "H_e"
+
+    @model_validator(mode="after")
+    def _check(self) -> FIC:
+        if self.transient >= self.duration:
+            raise SpecError(
+                f"transient ({self.transient}) leaves nothing of duration ({self.duration}) "
+                "to average",
+                hint="make duration longer than transient",
+            )
+        return self
+
+
 class Optimization(SpecModel):
     """Fit ``free_parameters`` so that the experiment's observations match ``targets``.
 
     ``method="cma"`` is CMA-ES (:mod:`brainspec.optimize.cma`): each of its ``max_steps``
-    generations draws ``population`` candidates (default ``4 + floor(3 ln n)`` for ``n`` free
-    parameters) around a mean that starts at the free parameters' values, with a spread
-    ``sigma`` in the search space (the transformed, unbounded one), and runs them as one
-    exploration of the experiment. The loss is the weighted sum of the targets' losses; a
-    member that fails counts as the worst. ``seed`` makes the search reproducible (with the
-    experiment's noise seed, the whole fit).
+    generations draws ``population`` candidates (default ``4 + floor(3 ln n)`` for ``n``
+    search dimensions: one per free parameter, one per node of a ``per_node`` one) around a
+    mean that starts at the free parameters' values, with a spread ``sigma`` in the search
+    space (the transformed, unbounded one), and runs them as one exploration of the
+    experiment. ``method="tpe"`` is optuna's tree-structured Parzen estimator, ``population``
+    trials per generation (every free parameter needs ``lo`` and ``hi``); ``method="adam"``
+    follows the gradient of the loss through the whole simulation on the jax backend
+    (:mod:`brainspec.optimize.gradient`), ``max_steps`` steps of size ``learning_rate`` in the
+    search space. The loss is the weighted sum of the targets' losses; a member that fails
+    counts as the worst.
+
+    ``starts`` above 1 runs that many searches (CMA-ES and Adam), from the free parameters'
+    values and from scrambled Sobol points over their box, every generation of all of them one
+    exploration; the best of all is the result. ``replicates`` above 1 evaluates every
+    candidate with that many noise realisations and averages its loss. ``start_from`` names
+    another optimisation of the experiment, run first: this one starts from its best values
+    (its own free parameters from them where it shares them, a global value broadcast to every
+    node of a ``per_node`` one), the other's further parameters fixed at them: a global fit,
+    then a regional one. ``tuners`` (:class:`FIC`) run before every evaluation, at its
+    parameters (FIC's inhibitory weights depend on the global coupling). ``seed`` makes the
+    search reproducible (with the experiment's noise seed, the whole fit).
 
     Examples
     --------
@@ -201,6 +269,9 @@ class Optimization(SpecModel):
     sigma: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 1.0
     learning_rate: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 0.05
     starts: Annotated[int, Field(ge=1)] = 1
+    replicates: Annotated[int, Field(ge=1)] = 1
+    start_from: str | None = None
+    tuners: list[FIC] = Field(default_factory=list)
     seed: int | None = None
 
     @model_validator(mode="after")
@@ -211,9 +282,9 @@ class Optimization(SpecModel):
             raise SpecError("targets is empty", hint="give at least one target")
         return self
 
-    @property
-    def population_size(self) -> int:
-        """``population``, or CMA-ES's default ``4 + floor(3 ln n)``."""
+    def population_size(self, dims: int) -> int:
+        """``population``, or CMA-ES's default ``4 + floor(3 ln dims)`` for a search of
+        ``dims`` dimensions."""
         if self.population is not None:
             return self.population
-        return 4 + int(3 * math.log(len(self.free_parameters)))
+        return 4 + int(3 * math.log(dims))

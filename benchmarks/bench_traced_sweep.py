@@ -1,0 +1,96 @@
+"""Traced sweeps: Jansen-Rit, 1,000 values of mu, 10,000 Heun steps each (dt 0.1 ms), every
+member's trace kept (480 MB).
+
+Baseline, in this process: a vectorised numpy Heun of the same arithmetic (all members at once,
+a Python loop over steps) that writes its trace into one preallocated array. Targets (issue 18):
+brainspec's first run (compile included) at most 0.5 and a repeated run at most 0.15 of the
+numpy time, i.e. within about twice the time it takes to write the trace to memory. Also
+printed: the time of writing the trace once (``np.empty`` filled row by row), the floor of any
+run that keeps it.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+
+import numpy as np
+from _timing import best_of, cold_caches, report
+
+os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
+
+from bench_exploration import DT, MEMBERS, MU, P, STEPS  # noqa: E402
+
+from brainspec import Dynamics, SimulationExperiment  # noqa: E402
+from brainspec.schema import Exploration, ExplorationAxis  # noqa: E402
+
+
+def numpy_traced_sweep() -> np.ndarray:
+    """``(steps, 6, members)``: the state after each step, written once."""
+    A, B, J, a_1, a_2, a_3, a_4, a, b, nu_max, r, v0 = P.values()
+
+    def sigm(v):
+        return 2 * nu_max / (1 + np.exp(r * (v0 - v)))
+
+    def f(y):
+        return np.stack([
+            y[3], y[4], y[5],
+            A * a * sigm(y[1] - y[2]) - 2 * a * y[3] - a**2 * y[0],
+            A * a * (MU + a_2 * J * sigm(a_1 * J * y[0])) - 2 * a * y[4] - a**2 * y[1],
+            B * b * a_4 * J * sigm(a_3 * J * y[0]) - 2 * b * y[5] - b**2 * y[2],
+        ])  # fmt: skip
+
+    trace = np.empty((STEPS, 6, MEMBERS))
+    y = np.zeros((6, MEMBERS))
+    for n in range(STEPS):
+        k0 = f(y)
+        k1 = f(y + DT * k0)
+        y = y + DT * (0.5 * k0 + 0.5 * k1)
+        trace[n] = y
+    return trace
+
+
+def write_once() -> None:
+    """The floor: a fresh array of the trace's size written row by row."""
+    trace = np.empty((STEPS, 6, MEMBERS))
+    row = np.ones((6, MEMBERS))
+    for n in range(STEPS):
+        trace[n] = row
+
+
+def jr_traced_sweep():
+    exp = SimulationExperiment(dynamics=Dynamics.from_db("JansenRit"))
+    exp.integration.step_size = DT
+    exp.integration.duration = STEPS * DT
+    exp.explorations["mu"] = Exploration(
+        space=ExplorationAxis(parameter="mu", explored_values=MU.tolist()), keep="trace"
+    )
+    return exp
+
+
+if __name__ == "__main__":
+    import xarray
+
+    import brainspec.backends.llvm
+    import brainspec.backends.numba  # noqa: F401 - imports are not part of a run
+
+    xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
+    baseline = best_of(numpy_traced_sweep, repeat=1)
+    expected = numpy_traced_sweep()
+    floor = best_of(write_once, repeat=2)
+    print(f"writing the 480 MB trace once: {floor * 1e3:.1f} ms ({floor / baseline:.2f} of numpy)")
+    for backend in ("auto", "llvm", "numba"):
+        cold_caches()  # a backend's first run pays its one-off initialisation (numba's: 0.5 s)
+        exp = jr_traced_sweep()
+        start = time.perf_counter()
+        data = exp.run(backend).explorations["mu"].data
+        first = time.perf_counter() - start
+        got = data.transpose("time", "variable", "mu").values
+        np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-9)
+        del data, got
+        warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
+        report(f"JR 1000 mu x 10k steps traced, {backend} first run vs numpy", first, baseline, 0.5)
+        report(
+            f"JR 1000 mu x 10k steps traced, {backend} repeated run vs numpy", warm, baseline, 0.15
+        )
