@@ -73,6 +73,7 @@ nav:
       - Networks and couplings: guide/networks.md
       - Observations: guide/observations.md
       - Explorations and reductions: guide/explorations.md
+      - "A resting-state study: the G sweep": guide/resting-state.md
       - Clusters and stores: clusters.md
       - Phase plane and fixed points: guide/phase-plane.md
       - Continuation and bifurcations: guide/continuation.md

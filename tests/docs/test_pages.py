@@ -8,7 +8,8 @@ files) is only parsed. Pages in ``SCRIPT_PAGES`` start worker processes (a Dask 
 their blocks are written to one script and run by a fresh interpreter, as a user would.
 
 The reference pages must name every public name (``brainspec.__all__``,
-``brainspec.schema.__all__``).
+``brainspec.schema.__all__``) and render every function and class of each subpackage's
+``__all__``.
 """
 
 from __future__ import annotations
@@ -135,6 +136,62 @@ def test_every_public_name_has_an_api_entry():
     modules = {"brainspec": brainspec, "brainspec.schema": brainspec.schema}
     missing = [f"{m}.{n}" for m, n in public if id(getattr(modules[m], n)) not in documented]
     assert not missing, f"names without an API entry in docs/reference/: {missing}"
+
+
+def subpackages(package) -> list:
+    """``package`` and every package below it (griffe's static view, as mkdocstrings reads)."""
+    found = [package]
+    for member in package.members.values():
+        if not member.is_alias and member.is_module and member.is_init_module:
+            found += subpackages(member)
+    return found
+
+
+def public_callables(package) -> dict[str, str]:
+    """The functions and classes a subpackage exports, by their canonical path: its
+    ``__all__``, or where its ``__init__`` has none, its modules' (``brainspec.engine.run`` ...)."""
+    if package.exports is not None:
+        owners = [package]
+    else:
+        owners = [m for name, m in package.modules.items() if not name.startswith("_")]
+    found = {}
+    for owner in owners:
+        for name in owner.exports or ():
+            target = owner.members[name]
+            target = target.final_target if target.is_alias else target
+            if target.is_function or target.is_class:
+                found[target.path] = f"{owner.path}.{name}"
+    return found
+
+
+def rendered_paths(griffe_root) -> set[str]:
+    """The canonical paths of what the ``:::`` entries render: the object, and for a module
+    the functions and classes of its ``__all__`` (a name that is a submodule renders as one)."""
+    paths = set()
+    for target in reference_targets():
+        obj = griffe_root[target.removeprefix("brainspec.")] if target != "brainspec" else griffe_root
+        obj = obj.final_target if obj.is_alias else obj
+        paths.add(obj.path)
+        if obj.is_module:
+            for name in obj.exports or ():
+                member = obj.members[name]
+                member = member.final_target if member.is_alias else member
+                if member.is_function or member.is_class:
+                    paths.add(member.path)
+    return paths
+
+
+def test_every_subpackage_function_has_an_api_entry():
+    """The functions and classes of each subpackage's ``__all__`` (of its modules' where the
+    package has none) are rendered by an entry: their own, or their module's."""
+    griffe = pytest.importorskip("griffe")
+    root = griffe.load("brainspec", search_paths=[str(ROOT / "src")])
+    rendered = rendered_paths(root)
+    public = {}
+    for package in subpackages(root)[1:]:  # brainspec itself: the test above
+        public |= public_callables(package)
+    missing = sorted(name for path, name in public.items() if path not in rendered)
+    assert not missing, f"subpackage functions without an API entry in docs/reference/: {missing}"
 
 
 def test_nav_lists_every_page():

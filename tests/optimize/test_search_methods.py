@@ -7,8 +7,15 @@ import pytest
 
 from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.optimize import loss, run_optimization, run_order
-from brainspec.schema import Exploration, ExplorationAxis, FreeParameter, Noise, Observation
-from brainspec.schema import Optimization, Target
+from brainspec.schema import (
+    Exploration,
+    ExplorationAxis,
+    FreeParameter,
+    Noise,
+    Observation,
+    Optimization,
+    Target,
+)
 
 N = 5
 A_TRUE = 0.4
@@ -103,7 +110,9 @@ def test_tpe_recovers_the_coupling(synthetic):
     assert fit.loss == population.min()
     # the first trial is the start (a = 0.1): its loss is the start's
     start = delayed_network(0.1, I_TRUE, seed=2).run("numba").observations
-    start_loss = sum(loss("rmse", start[k].data.values, d) for k, d in zip(["fc", "mean"], synthetic))
+    start_loss = sum(
+        loss("rmse", start[k].data.values, d) for k, d in zip(["fc", "mean"], synthetic)
+    )
     assert population[0, 0] == pytest.approx(start_loss, rel=1e-12)
     assert "mean" not in fit.history  # TPE has no search distribution to report
 
@@ -136,6 +145,9 @@ def test_several_starts_run_as_one_generation_and_the_best_wins(synthetic):
     assert fit.loss == pytest.approx(float(h["best_loss"].values[-1].min()))
     first = h["mean"].values[0, :, 0]  # each start's mean after its first generation
     assert np.all((first > 0.0) & (first < 0.8)) and len(set(np.round(first, 6))) == 3
+    winner = int(np.argmin(h["best_loss"].values[-1]))
+    line = fit.plot().axes[0].get_lines()[2]  # members, best of the step, best so far
+    np.testing.assert_array_equal(line.get_ydata(), h["best_loss"].values[:, winner])
 
 
 def test_a_previous_stage_sets_the_start_and_a_global_value_starts_every_node():

@@ -267,6 +267,10 @@ def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
     return Driver(name, arrays, (*_CHUNK, *_SHARE), (("M", "X", 1),), "\n".join(_indent(body, 1)))
 
 
+#: an edge's reads for interpolated delays: the step before its delayed one, and its fraction
+_INTERPOLATED_READ = ("_prev = _row - 1 if _row > 0 else L - 1", "_f = fractions[_e, _b]")
+
+
 def _network(kernel: KernelSpec) -> Driver:
     """``integrate_network``: batch members ``b0 .. b1 - 1``, every node at every step; with
     ``kernel.delays == "interpolate"`` an edge reads ``(1 - f) * H[n - k] + f * H[n - k - 1]``
@@ -322,8 +326,7 @@ def _network(kernel: KernelSpec) -> Driver:
                 "_j = sources[_e]",
                 "_row = _pos - delays[_e, _b]  # (n - delay) % L, as 0 <= delay < L",
                 "_row = _row + L if _row < 0 else _row",
-                *(["_prev = _row - 1 if _row > 0 else L - 1", "_f = fractions[_e, _b]"]
-                  if interpolate else []),
+                *(_INTERPOLATED_READ if interpolate else ()),
                 *pre,
                 "_acc = _acc + weights[_e] * _pre",
             ]

@@ -91,12 +91,13 @@ def subjects(name: str) -> builtins.list[str]:
 
 def load(
     name: str,
-    subject: str | int | None = None,
+    subject: str | int | builtins.list | None = None,
     *,
     regions: str = "cortical",
     tr: float | None = None,
 ) -> EmpiricalData:
-    """A dataset's subject (by name or index) or group (``subject=None``).
+    """A dataset's subject (by name or index) or group (``subject=None``: every subject; a
+    list of names or indices: those subjects, e.g. the training half of a held-out fit).
 
     ``regions="cortical"`` keeps the 80 cortical AAL2 regions (``"all"``: the 94); ``tr`` gives
     or corrects the repetition time in seconds. Regions are labelled by their AAL2 index
@@ -112,7 +113,13 @@ def load(
     if regions not in ("cortical", "all"):
         raise SpecError(f"regions must be 'cortical' or 'all', not {regions!r}")
     names = subjects(name)
-    if subject is not None:
+    group = subject if isinstance(subject, builtins.list | tuple) else None
+    if group is not None:
+        chosen = builtins.list(dict.fromkeys(_subject(name, names, s) for s in group))
+        if not chosen:
+            raise SpecError(f"dataset '{name}': the list of subjects is empty")
+        subject = None
+    elif subject is not None:
         chosen = [_subject(name, names, subject)]
     else:
         chosen = names

@@ -190,9 +190,9 @@ def make_plan(
         seed = noise_seed(experiment)  # the run's seed, drawn and recorded like the noise's
     plan = RunPlan(
         kernel=KernelSpec(
-            prog, _method_name(method), kind, noise_states, clamp, coupling, stimuli,
+            *(prog, _method_name(method), kind, noise_states, clamp, coupling, stimuli),
             delays="round" if network is None or network.fractions is None else "interpolate",
-        ),  # fmt: skip
+        ),
         x0=x0,
         params=params,
         inputs=np.zeros((len(prog.coupling_inputs), n_nodes, batch)),
@@ -597,6 +597,8 @@ def run_integration(
     log.info("running %s with backend %s", experiment.dynamics.name, engine.NAME)
     found = sinks(plan)
     plan.sink = partial(_feed, found) if found else None
+    if plan.sink is not None:
+        plan.sink.holds_rows = observe is not None  # an observation may keep its pieces
     plan.trace_out = out = np.empty(plan.recorded_shape())
     with _progress_bar(plan, progress) as plan.progress:
         trace = engine.simulate(plan)

@@ -116,6 +116,7 @@ class ChunkSink:
         self.final = np.full(tail, np.nan)
         self.first_bad: dict[int, tuple[int, int, int]] = {}
         self.observations = observations
+        self.holds_rows = observations is not None  # an observation may keep its pieces
 
     @staticmethod
     def _check(shape, per_number: int, what: str, fix: str) -> None:

@@ -371,7 +371,8 @@ class Recorder:
     it); otherwise it writes a chunk of all states, and :meth:`done` hands that to the sink
     (observations read every state) before the recorded states are copied into the trace. With
     a sink and no ``trace_out`` (explorations that keep reductions) only one chunk is ever in
-    memory.
+    memory. The chunk of all states is one array written again for every chunk unless the
+    sink may hold on to the rows it is given (its ``holds_rows``, True when it does not say).
 
     Examples
     --------
@@ -403,6 +404,9 @@ class Recorder:
             trace = np.empty(kept)
         self.trace = trace
         self.direct = trace is not None and self.keep is None and trace.flags.c_contiguous
+        # one chunk of rows, written again and again, unless the sink may hold on to them
+        self.reuse = plan.sink is None or not getattr(plan.sink, "holds_rows", True)
+        self.scratch = None
 
     def rows(self, start: int, count: int) -> tuple[int, np.ndarray]:
         """``(skip, rows)``: the chunk's first ``skip`` steps are transient; ``rows`` receives
@@ -411,7 +415,11 @@ class Recorder:
         first = start + skip - self.plan.n_transient
         if self.direct:
             return skip, self.trace[first : first + count - skip]
-        return skip, np.empty((count - skip, *self.shape[1:]))
+        if not self.reuse:
+            return skip, np.empty((count - skip, *self.shape[1:]))
+        if self.scratch is None or len(self.scratch) < count - skip:
+            self.scratch = np.empty((count, *self.shape[1:]))
+        return skip, self.scratch[: count - skip]
 
     def done(self, start: int, skip: int, rows: np.ndarray) -> None:
         """Hand a finished chunk's rows to the sink, then keep its recorded states."""

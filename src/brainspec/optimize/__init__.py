@@ -18,11 +18,12 @@ True
 """
 
 from brainspec.optimize.cma import CMAES, minimize
+from brainspec.optimize.evaluate import held_out
 from brainspec.optimize.fit import loss, run_optimization, run_order, target_data, with_values
 from brainspec.optimize.generations import search
 from brainspec.optimize.search import SearchSpace
 
 __all__ = [
-    "CMAES", "SearchSpace", "loss", "minimize", "run_optimization", "run_order", "search",
+    "CMAES", "SearchSpace", "held_out", "loss", "minimize", "run_optimization", "run_order", "search",
     "target_data", "with_values",
 ]  # fmt: skip

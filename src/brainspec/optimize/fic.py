@@ -257,6 +257,70 @@ def _members(given) -> int:
     return sizes.pop() if sizes else 1
 
 
+class _Search:
+    """The secant search of every member and region, arrays ``(members, nodes)``: the weight
+    ``J``, the rate there, the slope in use, the latest weights known to give a rate above
+    (``high``) and below (``low``) the target (NaN: none yet), and the final states ``state``
+    ``(n_states, nodes, members)`` the next run starts from."""
+
+    def __init__(self, J, rate, settled, slope, state, spec, floor):
+        self.J, self.rate, self.settled, self.slope, self.state = J, rate, settled, slope, state
+        self.spec, self.floor = spec, floor
+        self.high = np.full_like(J, np.nan)
+        self.low = np.full_like(J, np.nan)
+        self._bracket(slice(None))
+
+    def _bracket(self, at) -> None:
+        error = self.rate[at] - self.spec.target
+        self.high[at] = np.where(error > 0, self.J[at], self.high[at])
+        self.low[at] = np.where(error < 0, self.J[at], self.low[at])
+
+    def done(self, at=slice(None)) -> np.ndarray:
+        return (np.abs(self.rate[at] - self.spec.target) < self.spec.tolerance) & self.settled[at]
+
+    def propose(self, at) -> np.ndarray:
+        """The next weights of the members ``at``: the secant step, at most half of ``|J|``
+        (0.5 near 0); bisection where a bracket is known and the step leaves it."""
+        J = self.J[at]
+        error = self.rate[at] - self.spec.target
+        cap = np.maximum(0.5 * np.abs(J), 0.5 * (np.abs(J) < 1e-3))
+        trial = J + np.clip(-error / self.slope[at], -cap, cap)
+        high, low = self.high[at], self.low[at]
+        lo, hi = np.fmin(high, low), np.fmax(high, low)
+        both = np.isfinite(high) & np.isfinite(low)
+        outside = both & ~((lo < trial) & (trial < hi))
+        trial = np.where(outside, 0.5 * (high + low), trial)
+        return np.maximum(trial, self.floor)
+
+    def update(self, at, trial, rate, settled, state) -> None:
+        """Take the run at ``trial`` of the members ``at``; a run that was not finite is
+        refused (the weights stay, the next step is half as long)."""
+        bad = ~np.isfinite(rate)
+        J = self.J[at]
+        dJ = trial - J
+        with np.errstate(all="ignore"):
+            measured = (rate - self.rate[at]) / dJ
+        usable = ~bad & (measured < 0) & (np.abs(dJ) > 1e-9 * (1 + np.abs(J)))
+        slope = self.slope[at]
+        self.slope[at] = np.where(usable, measured, np.where(bad, 2 * slope, slope))
+        self.J[at] = np.where(bad, J, trial)
+        self.rate[at] = np.where(bad, self.rate[at], rate)
+        self.settled[at] = np.where(bad, self.settled[at], settled)
+        self.state[..., at] = np.where(bad.T[None], self.state[..., at], state)
+        self._bracket(at)
+        # a bracket that collapsed without converging is stale (the neighbours moved): drop
+        # the side the latest run did not confirm
+        high, low = self.high[at], self.low[at]
+        width = np.abs(high - low)
+        stale = (width < 1e-6 * (1 + np.abs(self.J[at]))) & ~self.done(at)
+        newer_high = self.rate[at] > self.spec.target
+        self.low[at] = np.where(stale & newer_high, np.nan, low)
+        self.high[at] = np.where(stale & ~newer_high, np.nan, high)
+
+    def error(self) -> float:
+        return float(np.nanmax(np.abs(self.rate - self.spec.target)))
+
+
 def _tune(experiment, spec, given, backend):
     tuning = _tuning_experiment(experiment, spec)
     n_nodes = tuning.network.number_of_nodes
@@ -264,72 +328,46 @@ def _tune(experiment, spec, given, backend):
     members = _members(given)
     J = _start(experiment, spec, given, members, n_nodes)
     values = {k: v for k, v in given.items() if k != spec.parameter}
-    lo = experiment.dynamics.parameters[spec.parameter].domain
-    floor = lo.lo if lo is not None and np.isfinite(lo.lo) else -np.inf
+    domain = experiment.dynamics.parameters[spec.parameter].domain
+    floor = domain.lo if domain is not None and np.isfinite(domain.lo) else -np.inf
 
     def run(index, weights, x0):
         sub = {k: v[index] for k, v in values.items()}
         return _measure(tuning, sub, weights, x0, backend, spec)
 
+    # the probe: every member at J and at (1 + PROBE) J, in one batch, for the first slope
     everyone = np.arange(members)
-    # the probe: every member at J and at (1 + PROBE) J, in one batch
     probe = J * (1 + PROBE) + np.where(J == 0, PROBE, 0.0)
-    twice = np.concatenate([everyone, everyone])
-    rate2, settled2, state2 = run(twice, np.concatenate([J, probe]), None)
-    rate, settled, state = rate2[:members], settled2[:members], state2[..., :members]
-    slope = (rate2[members:] - rate) / (probe - J)
+    rate, settled, state = run(np.tile(everyone, 2), np.concatenate([J, probe]), None)
+    with np.errstate(all="ignore"):
+        slope = (rate[members:] - rate[:members]) / (probe - J)
     slope = np.where(np.isfinite(slope) & (slope < 0), slope, np.nan)
-    good = np.nanmedian(slope) if np.isfinite(slope).any() else -1.0
-    slope = np.where(np.isnan(slope), good, slope)
-    history = [float(np.nanmax(np.abs(rate - spec.target)))]
-    done = _converged(rate, settled, spec).all(axis=1)
+    slope = np.where(np.isnan(slope), np.nanmedian(slope) if np.isfinite(slope).any() else -1.0,
+                     slope)  # fmt: skip
+    search = _Search(J, rate[:members], settled[:members], slope, state[..., :members], spec,
+                     floor)  # fmt: skip
+    history = [search.error()]
+    done = search.done().all(axis=1)
     iterations = 1
     while not done.all() and iterations < spec.max_iterations:
         active = np.flatnonzero(~done)
-        step = _step(J[active], rate[active], slope[active], spec)
-        trial = np.maximum(J[active] + step, floor)
-        r, s, x = run(active, trial, state[..., active])
+        trial = search.propose(active)
+        search.update(active, trial, *run(active, trial, search.state[..., active]))
         iterations += 1
-        bad = ~np.isfinite(r)
-        if bad.any():  # halve the step back where the run was not finite
-            trial = np.where(bad, 0.5 * (J[active] + trial), trial)
-            x = np.where(bad.T[None], state[..., active], x)
-        dJ = trial - J[active]
-        with np.errstate(all="ignore"):
-            measured = (r - rate[active]) / dJ
-        usable = np.isfinite(measured) & (measured < 0) & (np.abs(dJ) > 1e-9 * (1 + np.abs(trial)))
-        slope[active] = np.where(usable, measured, slope[active])
-        J[active] = trial
-        rate[active] = np.where(bad, np.nan, r)
-        settled[active] = s & ~bad
-        state[..., active] = x
-        done[active] = _converged(rate[active], settled[active], spec).all(axis=1)
-        history.append(float(np.nanmax(np.abs(rate - spec.target))))
+        done[active] = search.done(active).all(axis=1)
+        history.append(search.error())
         log.debug("FIC: iteration %d, largest |rate - target| %.3g, %d members left",
                   iterations, history[-1], int((~done).sum()))  # fmt: skip
-    converged = _converged(rate, settled, spec)
+    converged = search.done()
     if not converged.all():
-        worst = np.nanmax(np.abs(rate - spec.target))
         log.warning(
             "FIC: %d of %d regions (in %d of %d members) are not within %g of the target %g "
             "after %d iterations (largest error %.3g)",
             int((~converged).sum()), converged.size, int((~converged.all(axis=1)).sum()),
-            members, spec.tolerance, spec.target, iterations, worst,
+            members, spec.tolerance, spec.target, iterations, history[-1],
         )  # fmt: skip
     labels = [n.label or str(n.id) for n in experiment.network.nodes]
-    return J, rate, converged, settled, iterations, np.array(history), labels
-
-
-def _converged(rate, settled, spec):
-    return (np.abs(rate - spec.target) < spec.tolerance) & settled
-
-
-def _step(J, rate, slope, spec):
-    """The secant step ``-(rate - target) / slope``, at most half of ``|J|`` (0.5 near 0)."""
-    error = np.where(np.isfinite(rate), rate - spec.target, 0.0)
-    step = -error / slope
-    cap = np.maximum(0.5 * np.abs(J), 0.5 * (np.abs(J) < 1e-3))
-    return np.clip(step, -cap, cap)
+    return search.J, search.rate, converged, search.settled, iterations, np.array(history), labels
 
 
 def fic(experiment, spec=None, *, parameter_values=None, backend: str = "auto", **options):

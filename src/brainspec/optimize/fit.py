@@ -86,12 +86,10 @@ def target_data(experiment, name: str) -> dict[str, np.ndarray]:
         if reference is None:
             data = np.asarray(target.data, dtype=float)
         else:
-            from brainspec.datasets import load, subjects
+            from brainspec.datasets import load
 
             dataset, subject, _ = reference
-            if subject is not None and subject.isdigit() and subject not in subjects(dataset):
-                subject = int(subject)  # an index
-            empirical = load(dataset, subject)
+            empirical = load(dataset, dataset_subject(dataset, subject))
             data = np.asarray(empirical.fc.values, dtype=float)
             labels = [node.label for node in empirical.network.nodes or []]
         observation = experiment.observations.get(target.observation)
@@ -108,6 +106,22 @@ def target_data(experiment, name: str) -> dict[str, np.ndarray]:
             )
         out[key] = data
     return out
+
+
+def dataset_subject(dataset: str, subject):
+    """A reference's subject (``None``, a name or an index as text, or a list of them) as
+    :func:`brainspec.datasets.load` takes it: text that is not a subject's name but a number
+    is an index."""
+    from brainspec.datasets import subjects
+
+    names = subjects(dataset)
+
+    def one(s: str):
+        return int(s) if s.isdigit() and s not in names else s
+
+    if subject is None:
+        return None
+    return [one(s) for s in subject] if isinstance(subject, list) else one(subject)
 
 
 def _check_nodes(experiment, where: str, given, data: np.ndarray, labels) -> None:

@@ -56,7 +56,7 @@ def _quotient(factor: sympy.Expr):
     if not (factor.is_Pow and factor.exp == -1 and factor.base.is_Add):
         return None
     terms = factor.base.args
-    if len(terms) != 2 or sympy.S.One not in terms and sympy.S.NegativeOne not in terms:
+    if len(terms) != 2 or (sympy.S.One not in terms and sympy.S.NegativeOne not in terms):
         return None
     other = terms[1] if terms[0] in (sympy.S.One, sympy.S.NegativeOne) else terms[0]
     one = sympy.S.One if sympy.S.One in terms else sympy.S.NegativeOne

@@ -71,7 +71,9 @@ class SearchSpace:
     def start(self) -> np.ndarray:
         """The search vector of the start values."""
         z = np.empty(self.dims)
-        for name, p, where, size in zip(self.names, self.free, self.slices, self.sizes, strict=True):
+        for name, p, where, size in zip(
+            self.names, self.free, self.slices, self.sizes, strict=True
+        ):
             value = self.starts_from.get(name, p.value)
             value = np.broadcast_to(np.asarray(value, dtype=float), (size,))
             z[where] = p.to_search(value)

@@ -13,9 +13,9 @@ hemodynamics) at each chunk's start and the chunk's samples.
 Examples
 --------
 >>> pieces(0, 10, 4, block=1)
-[(0, 0, 0), (0, 4, 2), (8, 10, 0)]
->>> pieces(3, 20, 6, block=3)
-[(3, 6, 0), (6, 6, 2), (18, 20, 0)]
+[(0, 8, 4), (8, 10, 0)]
+>>> pieces(3, 20, 6, block=3, head=True)
+[(3, 6, 0), (6, 18, 6), (18, 20, 0)]
 """
 
 from __future__ import annotations
@@ -26,15 +26,15 @@ __all__ = ["pieces", "run_segments"]
 
 
 def pieces(start: int, stop: int, chunk: int, block: int, head: bool = False):
-    """``[(head start, head stop, 0), (body start, chunk length, n chunks), (tail start,
-    tail stop, 0)]`` covering ``start .. stop``: the head up to the first multiple of
-    ``block`` after ``start`` (at least one step when ``block > 1`` or ``head``; none
-    otherwise), whole chunks of ``chunk`` rounded to a multiple of ``block``, the rest."""
+    """``(start, stop, chunk length)`` of the pieces that cover ``start .. stop`` (the
+    non-empty ones): the head up to the first multiple of ``block`` after ``start`` (at least
+    one step with ``head``), whole chunks of ``chunk`` steps rounded to a multiple of
+    ``block`` (``chunk length`` its size; 0 for a piece run whole), the rest."""
     size = max(block, round(chunk / block) * block)
-    first = start if block == 1 and not head else min(stop, -(-(start + 1) // block) * block)
-    count = (stop - first) // size
-    body = first + count * size
-    return [(start, first, 0), (first, size, count), (body, stop, 0)]
+    first = min(stop, -(-(start + 1) // block) * block) if head or block > 1 else start
+    body = first + (stop - first) // size * size
+    out = [(start, first, 0), (first, body, size), (body, stop, 0)]
+    return [p for p in out if p[1] > p[0]]
 
 
 def run_segments(forward, theta, W):
@@ -121,11 +121,8 @@ def run_segments(forward, theta, W):
 
     def span(carry, start, stop, emitting, init=False):
         block = forward.block if emitting else 1
-        for a, b_or_size, count in pieces(start, stop, forward.chunk_steps, block, init):
-            if count == 0:
-                a, b = a, b_or_size
-                if b <= a:
-                    continue
+        for a, b, size in pieces(start, stop, forward.chunk_steps, block, init):
+            if size == 0:
                 selected = [o.select(np.arange(a, b)) for o in obs] if emitting else None
                 rows = None if selected is None else [s[0] for s in selected]
                 fn = piece(b - a, rows, init and a == start)
@@ -135,8 +132,7 @@ def run_segments(forward, theta, W):
                         values[i].append(e)
                         times[i].append(o.stamps(s[1], dt))
                 continue
-            size = b_or_size
-            stop_body = a + count * size
+            stop_body, count = b, (b - a) // size
             first = [o.select(np.arange(a, a + size)) for o in obs] if emitting else None
             rows = None if first is None else [s[0] for s in first]
             fn = piece(size, rows, False)

@@ -13,7 +13,9 @@ def plot_optimization(result, *, figsize=None):
     """The loss per step of an :class:`~brainspec.results.OptimizationResult` (each
     generation's best, the best so far, every member as dots, each target's share), and for
     each target whose data is a matrix (an FC) the data beside the best parameters' observation
-    (from ``result.best_result``, when it holds one). The Figure.
+    (from ``result.best_result``, when it holds one). With several starts the curves are
+    those of the start that won; a history without a population (a gradient fit's) draws its
+    loss alone. The Figure.
 
     Examples
     --------
@@ -44,10 +46,13 @@ def plot_optimization(result, *, figsize=None):
     )
     ax = axes[0, 0]
     steps = h["step"].values
-    members = h["population_loss"].values
+    if "start" in h.dims:  # several starts: the curves of the one that won
+        h = h.isel(start=int(np.argmin(h["best_loss"].values[-1])))
+    members = h["population_loss"].values if "population_loss" in h else h["loss"].values[:, None]
     finite = np.isfinite(members)
-    ax.plot(np.broadcast_to(steps[:, None], members.shape)[finite], members[finite], ".",
-            color="0.7", markersize=3, label="members")  # fmt: skip
+    if "population_loss" in h:
+        ax.plot(np.broadcast_to(steps[:, None], members.shape)[finite], members[finite], ".",
+                color="0.7", markersize=3, label="members")  # fmt: skip
     ax.plot(steps, h["loss"].values, "-", color="C0", label="best of the step")
     ax.plot(steps, h["best_loss"].values, "--", color="k", label="best so far")
     if h.sizes["target"] > 1:

@@ -126,6 +126,8 @@ class Target(SpecModel):
     [[1.0, 0.0], [0.0, 1.0]]
     >>> Target(observation="fc", data="hcp:group:fc").reference
     ('hcp', None, 'fc')
+    >>> Target(observation="fc", data="hcp:0,1,2:fc").reference  # the group of three subjects
+    ('hcp', ['0', '1', '2'], 'fc')
     >>> Target(observation="fc", data="hcp:fc")
     Traceback (most recent call last):
     ...
@@ -171,13 +173,16 @@ class Target(SpecModel):
         return array.tolist()
 
     @property
-    def reference(self) -> tuple[str, str | None, str] | None:
+    def reference(self) -> tuple[str, str | list[str] | None, str] | None:
         """``(dataset, subject, field)`` of a dataset reference (subject ``None`` for the
-        group; a subject's name, or its index when the dataset has no subject of that name),
-        ``None`` for data given as an array."""
+        group; a subject's name, or its index when the dataset has no subject of that name; a
+        list of them, written with commas as in ``"hcp:0,1,2,3:fc"``, for the group of those
+        subjects), ``None`` for data given as an array."""
         if not isinstance(self.data, str):
             return None
         name, subject, what = self.data.split(":")
+        if "," in subject:
+            return name, [s.strip() for s in subject.split(",") if s.strip()], what
         return name, None if subject == "group" else subject, what
 
 
