@@ -85,7 +85,8 @@ def test_cma_recovers_the_coupling_and_each_nodes_drive(synthetic):
     fit = exp.run("numba").optimizations["fit"]
     at_truth = delayed_network(A_TRUE, I_TRUE, seed=2).run("numba").observations
     truth_loss = sum(
-        loss("rmse", at_truth[k].data.values, data) for k, data in zip(["fc", "mean"], synthetic)
+        loss("rmse", at_truth[k].data.values, data)
+        for k, data in zip(["fc", "mean"], synthetic, strict=True)
     )
     assert fit.loss <= truth_loss
     assert abs(fit.best["coupling.a"] - A_TRUE) < 0.05
@@ -111,7 +112,8 @@ def test_tpe_recovers_the_coupling(synthetic):
     # the first trial is the start (a = 0.1): its loss is the start's
     start = delayed_network(0.1, I_TRUE, seed=2).run("numba").observations
     start_loss = sum(
-        loss("rmse", start[k].data.values, d) for k, d in zip(["fc", "mean"], synthetic)
+        loss("rmse", start[k].data.values, d)
+        for k, d in zip(["fc", "mean"], synthetic, strict=True)
     )
     assert population[0, 0] == pytest.approx(start_loss, rel=1e-12)
     assert "mean" not in fit.history  # TPE has no search distribution to report

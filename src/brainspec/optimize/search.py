@@ -28,6 +28,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping
 
 import numpy as np
@@ -52,7 +53,7 @@ class SearchSpace:
         self.n_nodes = n_nodes
         self.starts_from = dict(starts_from or {})
         bounds = np.cumsum([0, *self.sizes])
-        self.slices = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        self.slices = [slice(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
 
     @property
     def dims(self) -> int:
