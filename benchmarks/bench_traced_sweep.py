@@ -20,10 +20,10 @@ from _timing import best_of, cold_caches, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
-from bench_exploration import DT, MEMBERS, MU, P, STEPS  # noqa: E402
+from bench_exploration import DT, MEMBERS, MU, STEPS, P
 
-from brainspec import Dynamics, SimulationExperiment  # noqa: E402
-from brainspec.schema import Exploration, ExplorationAxis  # noqa: E402
+from brainspec import Dynamics, SimulationExperiment
+from brainspec.schema import Exploration, ExplorationAxis
 
 
 def numpy_traced_sweep() -> np.ndarray:

@@ -87,7 +87,7 @@ def test_the_specification_and_result_classes_act_through_the_facade():
         "Dynamics": ["parsed", "scalar_form", "check_units", "check_run_units", "render", "jacobian", "fixed_points",
                      "nullclines", "vector_field", "plot", "list_db", "from_db", "db_overview",
                      "from_yaml", "from_tvb", "to_tvb"],
-        "SimulationExperiment": ["run", "render", "from_yaml", "from_tvb", "to_tvb", "time_unit"],
+        "SimulationExperiment": ["run", "estimate", "render", "from_yaml", "from_tvb", "to_tvb", "time_unit"],
         "Network": ["from_matrices", "list_db", "from_db", "from_tvb", "to_tvb"],
         "Coupling": ["list_db", "from_db", "from_tvb", "to_tvb", "from_yaml"],
         "Continuation": ["from_yaml"],

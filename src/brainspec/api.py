@@ -184,6 +184,13 @@ def _run(experiment, backend: str = "auto", **options):
     return run_experiment(experiment, backend, **options)
 
 
+@_provides("SimulationExperiment.estimate")
+def _estimate(experiment, backend: str = "auto"):
+    from brainspec.explore.estimate import estimate
+
+    return estimate(experiment, backend)
+
+
 # -- observations ----------------------------------------------------------------------------
 @_provides("Observation.kind")
 def _observation_kind(kind):

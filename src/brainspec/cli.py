@@ -2,7 +2,8 @@
 
 ``brainspec validate FILE.yaml`` checks a model or experiment, units included (exit status 1 on problems, with the
 message); ``brainspec render FILE.yaml --format markdown`` prints it as YAML, Markdown or LaTeX;
-``brainspec run EXPERIMENT.yaml -o result.nc [--backend numba]`` runs it and saves the result;
+``brainspec run EXPERIMENT.yaml -o result.nc [--backend numba]`` runs it and saves the result
+(``--dry-run``: prints what the run would cost, its steps, members, memory and seconds, instead);
 ``brainspec models`` prints the model database.
 
 Examples
@@ -55,6 +56,10 @@ def _run(args) -> int:
     experiment = (
         spec if isinstance(spec, SimulationExperiment) else SimulationExperiment(dynamics=spec)
     )
+    if args.dry_run:
+        print(f"{experiment.dynamics.name}: an estimate, nothing run")
+        print(experiment.estimate(args.backend))
+        return 0
     result = experiment.run(args.backend, progress=args.progress)
     data = result.integration.data
     print(f"{experiment.dynamics.name}: {data.sizes['time']} steps on {data.attrs['backend']}")
@@ -98,6 +103,12 @@ def _parser() -> argparse.ArgumentParser:
         action=argparse.BooleanOptionalAction,
         default=None,
         help="show a progress bar (default: on a terminal, for long runs)",
+    )
+    p.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="print the steps, members, memory and seconds the run would take (from a short "
+        "calibration run) instead of running it",
     )
     p.set_defaults(func=_run)
     return parser

@@ -158,6 +158,8 @@ def public_callables(package) -> dict[str, str]:
     for owner in owners:
         for name in owner.exports or ():
             target = owner.members[name]
+            if target.is_module and name in target.members:  # a function named as its module
+                target = target.members[name]  # (``observe.fcd``): griffe sees the module
             target = target.final_target if target.is_alias else target
             if target.is_function or target.is_class:
                 found[target.path] = f"{owner.path}.{name}"

@@ -122,7 +122,9 @@ def test_observations_see_every_chunk_of_a_long_run(monkeypatch):
     monkeypatch.setattr(plan_module, "CHUNK_ELEMENTS", 300)  # 100 rows of 3 states a chunk
     chunked = observed(False).run("numpy").observations
     for name in one:
-        np.testing.assert_allclose(chunked[name].data.values, one[name].data.values, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(
+            chunked[name].data.values, one[name].data.values, rtol=0, atol=1e-15
+        )
 
 
 def test_an_unrecorded_state_that_diverges_is_still_an_error(monkeypatch):

@@ -207,6 +207,22 @@ def test_the_final_state_is_continuous_in_the_conduction_speed():
     assert jumps["interpolate"] < 100 * eps * crossing * abs(slopes[0]) + 1e-12
 
 
+@pytest.mark.parametrize("backend", [b for b in ("numpy", "llvm") if b in BACKENDS])
+def test_a_sweep_over_the_speed_interpolates_per_member(backend):
+    from brainspec.schema import Exploration, ExplorationAxis
+
+    exp = experiment()
+    speeds = [2.3, 2.9, 4.1]  # a member's delays and fractions are its own
+    exp.explorations["v"] = Exploration(
+        space=ExplorationAxis(parameter="network.conduction_speed", explored_values=speeds)
+    )
+    sweep = exp.run(backend).explorations["v"].data
+    for v in speeds:
+        expected = experiment(speed=v).run(backend).integration.data.values
+        got = sweep.sel({"network.conduction_speed": v}).values
+        np.testing.assert_allclose(got, expected, **TIGHT)
+
+
 def test_the_compiled_driver_reads_fractions_only_when_it_interpolates():
     interpolated = driver(make_plan(experiment()).kernel, "integrate_network")
     rounded = driver(make_plan(experiment(delays="round")).kernel, "integrate_network")

@@ -271,7 +271,7 @@ def sweepable_parameters(experiment) -> list[str]:
     ``coupling.<p>`` and ``stimulus.<name>.<p>``."""
     d = experiment.dynamics
     names = [n for n, p in d.parameters.items() if not parameter_shape(p.value, d.number_of_modes)]
-    if experiment.network.lengths is not None:
+    if experiment.network.has_lengths:
         names.append("network.conduction_speed")
     if experiment.coupling is not None:
         names += [f"coupling.{p}" for p in experiment.coupling.parameters]

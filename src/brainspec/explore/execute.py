@@ -268,7 +268,9 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
         speed = min(min(v) for v in swept) if swept else net.conduction_speed  # the most delay
         if speed > 0:
             n_history = max(len(lower_coupling(experiment).history_states), 1)
-            numbers += history_numbers(lengths, speed, dt, n_history, n_nodes)[1]
+            numbers += history_numbers(
+                lengths, speed, dt, n_history, n_nodes, interpolate=net.delays == "interpolate"
+            )[1]
     return int(max(1, min(memory_budget, memory_limit()) // (numbers * 8)))
 
 

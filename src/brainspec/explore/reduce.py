@@ -152,7 +152,7 @@ class ChunkSink:
                 np.minimum(self.low, rows.min(axis=0), out=self.low)
             if wanted & {"max", "ptp"}:
                 np.maximum(self.high, rows.max(axis=0), out=self.high)
-        self.final = rows[-1]
+        self.final = rows[-1].copy()  # the rows' array may be written again
 
     def record_into(self, plan) -> None:
         """With every row kept (``subsample`` 1), have ``plan``'s Recorder write the recorded

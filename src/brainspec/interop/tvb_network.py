@@ -254,8 +254,9 @@ def network_to_tvb(network):
         )
     module = tvb_module("connectivity")
     n = network.number_of_nodes
-    weights = np.zeros((n, n)) if network.weights is None else np.asarray(network.weights, float)
-    lengths = np.zeros((n, n)) if network.lengths is None else np.asarray(network.lengths, float)
+    weights, lengths = network.weight_matrix(), network.length_matrix()  # dense for TVB
+    weights = np.zeros((n, n)) if weights is None else weights
+    lengths = np.zeros((n, n)) if lengths is None else lengths
     centres = np.zeros((n, 3)) if network.centres is None else np.asarray(network.centres, float)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

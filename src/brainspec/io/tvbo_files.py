@@ -89,7 +89,7 @@ _INTEGRATION_MAPPED = {
     "time_scale", "delayed", "seed", "initial_conditions",
 }  # fmt: skip
 _NETWORK_MAPPED = {
-    "number_of_nodes", "parameters", "weights", "lengths", "nodes", "source", "centres",
+    "number_of_nodes", "parameters", "weights", "lengths", "edges", "nodes", "source", "centres",
     "distance_unit", "time_unit", "delays",
 }  # fmt: skip
 _INDEXED = re.compile(r"\b(x_[ij])\[(\d+)\]")

@@ -117,7 +117,7 @@ def lower_coupling(experiment, program=None) -> CouplingProgram | None:
     """The coupling program of ``experiment`` (None without a coupling)."""
     coupling = experiment.coupling
     if coupling is None:
-        if experiment.network.weights is not None:
+        if experiment.network.has_weights:
             raise SpecError(
                 "the network has weights but the experiment has no coupling",
                 hint="set experiment.coupling, e.g. Coupling(post_expression='a*gx', "

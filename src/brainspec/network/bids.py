@@ -83,8 +83,10 @@ def from_bids(
     *,
     conduction_speed: float = 3.0,
     source: str | None = None,
+    sparse: bool | None = None,
 ) -> Network:
-    """A network from a BIDS connectivity (BEP017) ``*_relmat.dense.tsv`` and its sidecar.
+    """A network from a BIDS connectivity (BEP017) ``*_relmat.dense.tsv`` and its sidecar
+    (``sparse=True``: the connectome kept as an edge list, ``Network.edges``).
 
     The TSV is an ``n x n`` tab-separated matrix; a header row of names gives the labels.
     The JSON sidecar (``<stem>_relmat.json``, or ``<stem>_relmat.dense.json``) is optional; its
@@ -134,4 +136,5 @@ def from_bids(
         conduction_speed=conduction_speed,
         source=source or "; ".join(parts),
         origin=origin,
+        sparse=sparse,
     )

@@ -148,6 +148,45 @@ def distances(centres: Any, *, periodic: Sequence[float] | None = None) -> np.nd
     return np.sqrt((diff**2).sum(axis=-1))
 
 
+def _lengths_matrix(lengths: Any, shape: tuple[int, int], origin: str | None) -> np.ndarray:
+    """Dense tract lengths of the weights' ``shape``, every one finite and non-negative."""
+    at = _at(origin)
+    ell = _matrix("lengths", lengths, origin=origin)
+    if ell.shape != shape:
+        raise SpecError(
+            f"{at}lengths has shape {ell.shape} but weights has shape {shape}",
+            hint="give one tract length per weight (same n x n shape)",
+        )
+    negative = np.argwhere(ell < 0)
+    if negative.size:
+        i, j = (int(k) for k in negative[0])
+        raise SpecError(
+            f"{at}lengths[{i}][{j}] is negative ({ell[i, j]}); tract lengths are >= 0 "
+            f"({len(negative)} negative entr{'y' if len(negative) == 1 else 'ies'} in all)"
+        )
+    return ell
+
+
+def _dense_connectome(weights, lengths, zero_diagonal: bool, where) -> tuple[int, dict]:
+    """``(n, {"weights": ..., "lengths": ...})`` as nested lists, checked (a ``scipy.sparse``
+    matrix made dense)."""
+    from brainspec.network.sparse import is_sparse
+
+    weights, lengths = (m.toarray() if is_sparse(m) else m for m in (weights, lengths))
+    w = _matrix("weights", weights, origin=where.get("weights"))
+    n = w.shape[0]
+    if n == 0:
+        at = _at(where.get("weights"))
+        raise SpecError(f"{at}weights is empty (0 x 0); a network needs at least one node")
+    if zero_diagonal:
+        w = w.copy()
+        np.fill_diagonal(w, 0.0)
+    lengths_list = None
+    if lengths is not None:
+        lengths_list = _lengths_matrix(lengths, w.shape, where.get("lengths")).tolist()
+    return n, {"weights": w.tolist(), "lengths": lengths_list}
+
+
 def from_matrices(
     weights: Any,
     lengths: Any = None,
@@ -158,6 +197,7 @@ def from_matrices(
     *,
     zero_diagonal: bool = False,
     origin: Mapping[str, str] | None = None,
+    sparse: bool | None = None,
 ) -> Network:
     """A :class:`~brainspec.schema.Network` from a weight matrix and optional extras.
 
@@ -165,8 +205,11 @@ def from_matrices(
     ----------
     weights
         ``n x n`` connection strengths; ``weights[i, j]`` is the edge from ``j`` to ``i``.
+        A ``scipy.sparse`` matrix (any format) stays sparse: the network holds its edges
+        (:class:`~brainspec.schema.EdgeList`), never an ``n x n`` array.
     lengths
-        ``n x n`` tract lengths in mm (non-negative); ``None`` gives no delays.
+        ``n x n`` tract lengths in mm (non-negative), dense or ``scipy.sparse`` (for a sparse
+        network only the lengths at its edges are kept); ``None`` gives no delays.
     labels
         ``n`` unique node labels (default ``node_0``, ``node_1``, ...).
     centres
@@ -180,6 +223,9 @@ def from_matrices(
     origin
         Where each input came from, e.g. ``{"weights": "w.csv"}``: a message about an input
         starts with it (the loaders name their files so).
+    sparse
+        Whether the network holds an edge list (``Network.edges``) instead of dense matrices;
+        default: when ``weights`` or ``lengths`` is a ``scipy.sparse`` matrix.
 
     Returns
     -------
@@ -197,6 +243,9 @@ def from_matrices(
     >>> net = from_matrices(np.ones((3, 3)), zero_diagonal=True, source="toy")
     >>> net.weights[0], net.source
     ([0.0, 1.0, 1.0], 'toy')
+    >>> import scipy.sparse as sp
+    >>> from_matrices(sp.csr_array(np.array([[0.0, 2.0], [0.0, 0.0]]))).edges.to_data()
+    {'sources': [1], 'targets': [0], 'weights': [2.0]}
     >>> from_matrices([[0, 1, 2], [1, 0, 2]])
     Traceback (most recent call last):
     ...
@@ -216,31 +265,17 @@ def from_matrices(
     from brainspec.schema.network import Network, Node
 
     where = dict(origin or {})
-    w = _matrix("weights", weights, origin=where.get("weights"))
-    n = w.shape[0]
-    if n == 0:
-        at = _at(where.get("weights"))
-        raise SpecError(f"{at}weights is empty (0 x 0); a network needs at least one node")
-    if zero_diagonal:
-        w = w.copy()
-        np.fill_diagonal(w, 0.0)
-    lengths_list = None
-    if lengths is not None:
-        at = _at(where.get("lengths"))
-        ell = _matrix("lengths", lengths, origin=where.get("lengths"))
-        if ell.shape != w.shape:
-            raise SpecError(
-                f"{at}lengths has shape {ell.shape} but weights has shape {w.shape}",
-                hint="give one tract length per weight (same n x n shape)",
-            )
-        negative = np.argwhere(ell < 0)
-        if negative.size:
-            i, j = (int(k) for k in negative[0])
-            raise SpecError(
-                f"{at}lengths[{i}][{j}] is negative ({ell[i, j]}); tract lengths are >= 0 "
-                f"({len(negative)} negative entr{'y' if len(negative) == 1 else 'ies'} in all)"
-            )
-        lengths_list = ell.tolist()
+    if sparse is None:
+        from brainspec.network.sparse import is_sparse
+
+        sparse = is_sparse(weights) or is_sparse(lengths)
+    if sparse:
+        from brainspec.network.sparse import edge_columns
+
+        n, columns = edge_columns(weights, lengths, zero_diagonal=zero_diagonal, origin=where)
+        connectome = {"edges": columns}
+    else:
+        n, connectome = _dense_connectome(weights, lengths, zero_diagonal, where)
     centres_list = None
     if centres is not None:
         c = _matrix("centres", centres, square=False, origin=where.get("centres"))
@@ -271,8 +306,7 @@ def from_matrices(
         parameters={"conduction_speed": speed_param},
         nodes=nodes,
         number_of_nodes=n,
-        weights=w.tolist(),
-        lengths=lengths_list,
+        **connectome,
         centres=centres_list,
         source=source,
     )
@@ -306,9 +340,9 @@ def delays_in_steps(network: Network, dt: float) -> np.ndarray:
     if not (math.isfinite(step) and step > 0):
         raise SpecError(f"dt must be a positive number; got {dt!r}")
     n = network.number_of_nodes or 1
-    if network.lengths is None:
+    lengths = network.length_matrix()
+    if lengths is None:
         return np.zeros((n, n), dtype=np.int64)
-    lengths = np.asarray(network.lengths, dtype=float)
     return np.rint(lengths / network.conduction_speed / step).astype(np.int64)
 
 
@@ -337,7 +371,9 @@ class Edges(NamedTuple):
 
 
 def edges(network: Network) -> Edges:
-    """The nonzero weights of ``network`` as flat arrays (targets, sources, weights, lengths).
+    """The nonzero weights of ``network`` as flat arrays (targets, sources, weights, lengths),
+    from its dense matrices or its edge list (``Network.edges``, in time and memory
+    proportional to the edges), in the same order for both.
 
     Examples
     --------
@@ -347,6 +383,12 @@ def edges(network: Network) -> Edges:
     ([0, 1, 2], [2, 0, 1], [5.0, 1.0, 2.0], [7.0, 7.0, 7.0])
     """
     n = network.number_of_nodes or 1
+    if network.edges is not None:  # the edge list: no n x n array on the way
+        sources, targets, weights, lengths = network.edges.arrays()
+        keep = np.flatnonzero(weights)
+        keep = keep[np.lexsort((sources[keep], targets[keep]))]
+        ell = lengths[keep] if lengths.size else np.zeros(keep.size)
+        return Edges(targets[keep], sources[keep], weights[keep], ell)
     if network.weights is None:
         empty = np.zeros(0)
         return Edges(empty.astype(np.int64), empty.astype(np.int64), empty, empty)

@@ -219,13 +219,18 @@ def read_tvb_zip(path: str | Path) -> dict[str, Any]:
 
 
 def from_tvb_zip(
-    path: str | Path, conduction_speed: float = 3.0, source: str | None = None
+    path: str | Path,
+    conduction_speed: float = 3.0,
+    source: str | None = None,
+    *,
+    sparse: bool | None = None,
 ) -> Network:
     """A network from a TVB connectivity zip (read with :mod:`zipfile`; TVB is not needed).
 
     Without ``tract_lengths.txt`` the lengths are the Euclidean distances between the centres,
     as TVB does. ``cortical``/``hemispheres``/``areas`` have no place in a Network; use
-    :func:`read_tvb_zip` for them.
+    :func:`read_tvb_zip` for them. ``sparse=True`` keeps the connectome as an edge list
+    (``Network.edges``).
     """
     data, origin = _read_tvb(Path(path))
     lengths = data["tract_lengths"]
@@ -245,6 +250,7 @@ def from_tvb_zip(
             "labels": origin.get("centres", ""),
             "centres": origin.get("centres", ""),
         },
+        sparse=sparse,
     )
 
 
@@ -260,8 +266,10 @@ def from_csv(
     delimiter: str | None = None,
     conduction_speed: float = 3.0,
     source: str | None = None,
+    sparse: bool | None = None,
 ) -> Network:
-    """A network from text matrices (CSV, TSV, whitespace; optionally ``.bz2`` or ``.gz``).
+    """A network from text matrices (CSV, TSV, whitespace; optionally ``.bz2`` or ``.gz``);
+    ``sparse=True`` keeps the connectome as an edge list (``Network.edges``).
 
     Parameters
     ----------
@@ -303,4 +311,5 @@ def from_csv(
         or f"text matrices '{Path(weights_path).name}'"
         + (f" and '{Path(lengths_path).name}'" if lengths_path is not None else ""),
         origin=origin,
+        sparse=sparse,
     )

@@ -17,6 +17,7 @@ from brainspec.errors import SpecError
 from brainspec.io.yaml import decode_text
 from brainspec.network.connectome import from_matrices
 from brainspec.network.files import BOMB, DAMAGED, open_zip, reading
+from brainspec.network.sparse import is_sparse, sparse_npz
 
 if TYPE_CHECKING:
     from brainspec.schema.network import Network
@@ -104,13 +105,49 @@ def _npz_source(array: np.ndarray, where: str) -> str:
     return _text_item(array.item(), where)
 
 
-def from_npz(path: str | Path, conduction_speed: float = 3.0, source: str | None = None) -> Network:
+def _sparse_or_arrays(path: Path) -> dict[str, Any]:
+    """The arrays of an ``.npz``; a ``scipy.sparse.save_npz`` file is ``{"weights": matrix}``."""
+    arrays = _npz_arrays(path)
+    matrix = sparse_npz(arrays, f"the NPZ file '{path}'")
+    return arrays if matrix is None else {"weights": matrix}
+
+
+def from_npz(
+    path: str | Path,
+    conduction_speed: float = 3.0,
+    source: str | None = None,
+    *,
+    lengths_path: str | Path | None = None,
+    sparse: bool | None = None,
+) -> Network:
     """A network from an ``.npz`` with ``weights`` and optional ``lengths`` (or
     ``tract_lengths``), ``labels`` (or ``region_labels``) and ``centres``; a ``source`` entry,
     if any, is used as the source text. Only numeric and string arrays are read (no pickles).
+
+    A file written by ``scipy.sparse.save_npz`` is read as the weights and stays sparse (the
+    network holds its edges); ``lengths_path`` names a second file with the lengths (another
+    ``save_npz`` file, or an ``.npz`` with ``lengths``). ``sparse=True`` keeps dense weights as
+    an edge list too (see :func:`~brainspec.network.connectome.from_matrices`).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, numpy as np, scipy.sparse as sp
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> sp.save_npz(folder / "w.npz", sp.csr_array(np.array([[0.0, 2.0], [1.0, 0.0]])))
+    >>> from_npz(folder / "w.npz").edges.weights
+    [2.0, 1.0]
     """
     path = Path(path)
-    arrays = _npz_arrays(path)
+    arrays = _sparse_or_arrays(path)
+    if lengths_path is not None:
+        more = _sparse_or_arrays(Path(lengths_path))
+        found = next((k for k in ("weights", "lengths", "tract_lengths") if k in more), None)
+        if found is None or (found == "weights" and not is_sparse(more[found])):
+            raise SpecError(
+                f"'{lengths_path}' has no 'lengths' array and is no scipy.sparse file",
+                hint="write it with scipy.sparse.save_npz, or numpy.savez(path, lengths=...)",
+            )
+        arrays["lengths"] = more[found]
     if "weights" not in arrays:
         raise SpecError(
             f"'{path}' has no 'weights' array (it has: {', '.join(sorted(arrays)) or 'nothing'})",
@@ -129,6 +166,10 @@ def from_npz(path: str | Path, conduction_speed: float = 3.0, source: str | None
         first("centres", "centers"),
     )
     text = first("source")
+    if lengths_path is not None:
+        lengths, where_lengths = "lengths", str(lengths_path)
+    else:
+        where_lengths = where(lengths)
     return from_matrices(
         arrays["weights"],
         lengths=None if lengths is None else arrays[lengths],
@@ -139,8 +180,9 @@ def from_npz(path: str | Path, conduction_speed: float = 3.0, source: str | None
         or (_npz_source(arrays[text], where(text)) if text else f"NPZ file '{path.name}'"),
         origin={
             "weights": where("weights"),
-            "lengths": where(lengths),
+            "lengths": where_lengths,
             "labels": where(labels),
             "centres": where(centres),
         },
+        sparse=sparse,
     )

@@ -42,7 +42,7 @@ Examples
 ...     method="adam")
 >>> forward = differentiable(exp, "k")
 >>> round(forward.loss({"k": 1.0}), 6), round(forward.loss({"k": 2.9}), 6)
-(1.696953, 0.148302)
+(1.612391, 0.446691)
 """
 
 from __future__ import annotations
@@ -178,7 +178,7 @@ class Forward:
                 from brainspec.network.connectome import edges
 
                 lengths = edges(experiment.network)[3] * _delay_factor(experiment)
-                self.lengths = lengths[:, None] / plan.dt  # d = lengths / speed
+                self.lengths = lengths[:, None]  # d = lengths / speed / dt, as the engine's
             self.coupling_index = {
                 f"coupling.{p}": i for i, p in enumerate(experiment.coupling.parameters)
             } if experiment.coupling is not None else {}  # fmt: skip
@@ -269,7 +269,7 @@ class Forward:
         extra = {}
         delays = jnp.asarray(net.delays)
         if SPEED in theta:
-            d = self.lengths / theta[SPEED]
+            d = self.lengths / theta[SPEED] / self.plan.dt
             k = jnp.floor(jax.lax.stop_gradient(d))
             delays, extra["fractions"] = k.astype(jnp.int64), d - k
         elif net.fractions is not None:
@@ -311,10 +311,11 @@ class Forward:
                     f"{np.size(values[p])}"
                 )
         if SPEED in values:
-            longest = float(np.floor(np.max(self.lengths) / float(values[SPEED]))) + 2
+            speed = float(values[SPEED])
+            longest = float(np.floor(np.max(self.lengths) / speed / self.plan.dt)) + 2
             if longest > self.H0.shape[0]:
                 raise SpecError(
-                    f"{SPEED} = {float(values[SPEED]):g} needs a delay history of "
+                    f"{SPEED} = {speed:g} needs a delay history of "
                     f"{int(longest)} steps; the gradient's was sized for speeds down to "
                     f"{self.slowest:g} ({self.H0.shape[0]} steps)",
                     hint=f"give '{SPEED}' a lower bound lo (the slowest speed to allow)",

@@ -170,26 +170,38 @@ class Observer:
     def bold(self) -> bool:
         return self.kind == "bold"
 
-    def start(self, state):
-        """The hemodynamic carry ``(s, f, v, q, z_prev)`` at the first recorded row, whose
-        states are ``state``: the steady state of its drive (empty for a monitor)."""
+    def rest(self, shape):
+        """The hemodynamic carry ``(s, f, v, q, z_prev)`` before the run: at rest (empty for
+        a monitor)."""
+        import jax.numpy as jnp
+
         if not self.bold:
             return ()
-        z = self.drive(state)
-        return (*steady_state(z, self.p), z)
+        one = jnp.ones(shape)
+        return (0.0 * one, one, one, one, 0.0 * one)
 
-    def emit(self, carry, state):
-        """``(carry, emitted)`` at a recorded row whose states are ``state``: a monitor's
-        states ``(variables, node)``, BOLD's signal ``(node,)`` after one hemodynamic step."""
+    def emit(self, carry, state, reset):
+        """``(carry, emitted)`` after a step whose new states are ``state``: a monitor's
+        states ``(variables, node)``; BOLD's signal ``(node,)`` after one hemodynamic step,
+        from the steady state of the drive where ``reset`` (up to the first recorded step,
+        where the numpy pipeline starts the hemodynamics so, the drive held over the step)."""
         import jax.numpy as jnp
 
         if not self.bold:
             return carry, jnp.stack([state[i][:, 0] for i in self.index])
         z = self.drive(state)
-        hemo = hemodynamic_step(carry[:4], carry[4], z, self.h, self.c)
+        start = steady_state(z, self.p)
+        hemo = tuple(jnp.where(reset, a, b) for a, b in zip(start, carry[:4], strict=True))
+        hemo = hemodynamic_step(hemo, jnp.where(reset, z, carry[4]), z, self.h, self.c)
         p = self.p
         y = signal(hemo[2], hemo[3], p["V0"], p["k1"], p["k2"], p["k3"])
         return (*hemo, z), y[:, 0]
+
+    def recorded(self, ends: np.ndarray, first: int, n_steps: int) -> np.ndarray:
+        """Which of the samples ending at the steps ``ends`` (``n + 1``) the numpy pipeline
+        has: recorded (the steps from ``first`` on, a window whole) and before the end."""
+        start = ends - (self.period if self.kind == "temporal_average" else 1)
+        return (start >= first) & (ends <= n_steps)
 
     def select(self, steps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(rows, ends)`` of this observation's samples among the emitted rows of the steps

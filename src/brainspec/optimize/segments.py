@@ -1,40 +1,34 @@
 """The traced run of a :class:`~brainspec.optimize.differentiable.Forward`: its steps in
 checkpointed chunks, each observer's samples taken inside the chunk that makes them.
 
-The run is cut, by static step numbers, into the transient (integrated, nothing emitted) and
-the recorded steps; the recorded ones into a head (the first recorded step, where each BOLD's
-hemodynamics start at the steady state of its drive, up to the first multiple of the block:
-the least common multiple of the observers' periods), whole chunks of a multiple of the block
-scanned under one ``lax.scan``, and a tail. Chunks that start on a multiple of the block take
-their samples at the same rows, so one function serves all of them; every chunk is a
-``jax.checkpoint``, so the gradient stores only the carry (state, delay history,
-hemodynamics) at each chunk's start and the chunk's samples.
+Every step runs one body: the model's step (with the network's inputs), then each observer's
+emission (a monitor's states; a BOLD's hemodynamic step, whose state is held at the steady
+state of its drive until the first recorded step, where it starts as the numpy pipeline starts
+it). The steps are cut into chunks of equal length, a multiple of the block (the least common
+multiple of the observers' periods) starting at step 0, so every chunk takes its samples at
+the same rows: one chunk function, ``jax.checkpoint``-ed, scanned over the chunks. A gradient
+then stores only the carry (state, delay history, hemodynamics) at each chunk's start and each
+chunk's samples, and recomputes one chunk at a time. The last chunk runs past the end (with
+no noise); the samples of the transient, of windows it cuts and past the end are dropped.
 
 Examples
 --------
->>> pieces(0, 10, 4, block=1)
-[(0, 8, 4), (8, 10, 0)]
->>> pieces(3, 20, 6, block=3, head=True)
-[(3, 6, 0), (6, 18, 6), (18, 20, 0)]
+>>> chunking(n_steps=1000, chunk=30, block=20)
+(40, 25)
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["pieces", "run_segments"]
+__all__ = ["chunking", "run_segments"]
 
 
-def pieces(start: int, stop: int, chunk: int, block: int, head: bool = False):
-    """``(start, stop, chunk length)`` of the pieces that cover ``start .. stop`` (the
-    non-empty ones): the head up to the first multiple of ``block`` after ``start`` (at least
-    one step with ``head``), whole chunks of ``chunk`` steps rounded to a multiple of
-    ``block`` (``chunk length`` its size; 0 for a piece run whole), the rest."""
+def chunking(n_steps: int, chunk: int, block: int) -> tuple[int, int]:
+    """``(chunk length, number of chunks)``: ``chunk`` rounded to a multiple of ``block``
+    (at least one block), enough chunks to cover ``n_steps``."""
     size = max(block, round(chunk / block) * block)
-    first = min(stop, -(-(start + 1) // block) * block) if head or block > 1 else start
-    body = first + (stop - first) // size * size
-    out = [(start, first, 0), (first, body, size), (body, stop, 0)]
-    return [p for p in out if p[1] > p[0]]
+    return size, -(-n_steps // size)
 
 
 def run_segments(forward, theta, W):
@@ -53,115 +47,53 @@ def run_segments(forward, theta, W):
     shape = plan.batch_shape
     obs = list(forward.observers.values())
     cut = forward.truncate
+    first = plan.n_transient
+    size, count = chunking(plan.n_steps, forward.chunk_steps, forward.block)
 
-    def advance(X, H, n, w):
+    def body(carry, xs):
+        X, H, hemo = carry
+        n, w = xs
+        if cut is not None:
+            keep = n % cut != 0
+            X, H, hemo = jax.tree.map(
+                lambda a: jnp.where(keep, a, jax.lax.stop_gradient(a)), (X, H, hemo)
+            )
         t = n * dt
         inputs = C
         if network is not None:
             inputs, H = network.inputs(X, H, n, t, C)
-        nxt = step(*X, *P, *inputs, t, dt, *w)
-        return tuple(jnp.broadcast_to(jnp.asarray(v, jnp.float64), shape) for v in nxt), H
-
-    def emit(X, hemo):
+        X = step(*X, *P, *inputs, t, dt, *w)
+        X = tuple(jnp.broadcast_to(jnp.asarray(v, jnp.float64), shape) for v in X)
         new, out = [], []
         for o, h in zip(obs, hemo, strict=True):
-            h, e = o.emit(h, X)
+            h, e = o.emit(h, X, n <= first)
             new.append(h)
             out.append(e)
-        return tuple(new), tuple(out)
+        return (X, H, tuple(new)), tuple(out)
 
-    def body(emitting):
-        def one(carry, xs):
-            X, H, hemo = carry
-            n, w = xs
-            if cut is not None:
-                keep = n % cut != 0
-                X, H, hemo = jax.tree.map(
-                    lambda a: jnp.where(keep, a, jax.lax.stop_gradient(a)), (X, H, hemo)
-                )
-            X, H = advance(X, H, n, w)
-            if not emitting:
-                return (X, H, hemo), None
-            hemo, out = emit(X, hemo)
-            return (X, H, hemo), out
+    local = [o.select(np.arange(size)) for o in obs]
 
-        return one
+    def chunk(carry, xs):
+        n0, Wc = xs
+        carry, out = jax.lax.scan(body, carry, (n0 + jnp.arange(size), Wc))
+        return carry, tuple(o.reduce(r, e) for o, (r, _), e in zip(obs, local, out, strict=True))
 
-    def noise(a, b):
-        return () if W is None else W[a:b]
-
-    def steps_of(n0, count, Wp):
-        xs_w = jnp.zeros((count, 0)) if W is None else Wp
-        return n0 + jnp.arange(count), xs_w
-
-    def piece(count, rows, init):
-        """The function of one chunk of ``count`` steps: ``rows`` per observer (None: no
-        samples), ``init``: its first step starts the hemodynamics."""
-
-        def run(carry, n0, Wp):
-            steps, xs_w = steps_of(n0, count, Wp)
-            outs = None
-            if init:
-                X, H, _ = carry
-                X, H = advance(X, H, steps[0], xs_w[0])
-                hemo, first = emit(X, tuple(o.start(X) for o in obs))
-                carry = (X, H, hemo)
-                steps, xs_w = steps[1:], xs_w[1:]
-            carry, outs = jax.lax.scan(body(rows is not None), carry, (steps, xs_w))
-            if rows is None:
-                return carry, None
-            if init:
-                outs = tuple(jnp.concatenate([f[None], o]) for f, o in zip(first, outs))
-            return carry, tuple(o.reduce(r, e) for o, r, e in zip(obs, rows, outs, strict=True))
-
-        return jax.checkpoint(run) if forward.checkpoint else run
-
-    values = [[] for _ in obs]
-    times = [[] for _ in obs]
-
-    def span(carry, start, stop, emitting, init=False):
-        block = forward.block if emitting else 1
-        for a, b, size in pieces(start, stop, forward.chunk_steps, block, init):
-            if size == 0:
-                selected = [o.select(np.arange(a, b)) for o in obs] if emitting else None
-                rows = None if selected is None else [s[0] for s in selected]
-                fn = piece(b - a, rows, init and a == start)
-                carry, outs = fn(carry, a, None if W is None else jnp.asarray(noise(a, b)))
-                if emitting:
-                    for i, (o, s, e) in enumerate(zip(obs, selected, outs, strict=True)):
-                        values[i].append(e)
-                        times[i].append(o.stamps(s[1], dt))
-                continue
-            stop_body, count = b, (b - a) // size
-            first = [o.select(np.arange(a, a + size)) for o in obs] if emitting else None
-            rows = None if first is None else [s[0] for s in first]
-            fn = piece(size, rows, False)
-            starts = a + size * jnp.arange(count)
-            Wb = None
-            if W is not None:
-                Wb = jnp.asarray(W[a:stop_body]).reshape(count, size, *W.shape[1:])
-
-            def chunk(c, xs, fn=fn):
-                n0, Wp = xs
-                return fn(c, n0, Wp)
-
-            carry, outs = jax.lax.scan(chunk, carry, (starts, Wb if Wb is not None
-                                                      else jnp.zeros((count, 0))))  # fmt: skip
-            if emitting:
-                for i, (o, e) in enumerate(zip(obs, outs, strict=True)):
-                    values[i].append(e.reshape(-1, *e.shape[2:]))
-                    ends = [o.select(np.arange(s, s + size))[1] for s in range(a, stop_body, size)]
-                    times[i].append(o.stamps(np.concatenate(ends), dt))
-        return carry
-
+    if forward.checkpoint:
+        chunk = jax.checkpoint(chunk)
+    n_noisy = 0 if W is None else W.shape[1]
+    Wall = jnp.zeros((count * size, n_noisy, *shape)) if W is None else W
+    if W is not None and count * size > plan.n_steps:  # past the end: no noise
+        pad = jnp.zeros((count * size - plan.n_steps, *W.shape[1:]), dtype=W.dtype)
+        Wall = jnp.concatenate([W, pad])
+    Wall = Wall.reshape(count, size, n_noisy, *shape)
     X0 = tuple(jnp.asarray(x) for x in plan.x0)
     H0 = jnp.asarray(forward.H0) if network is not None else jnp.zeros((1,))
-    carry = (X0, H0, tuple(() for _ in obs))
-    carry = span(carry, 0, plan.n_transient, False)
-    span(carry, plan.n_transient, plan.n_steps, bool(obs), init=True)
-    out = {}
-    for o, v, t in zip(obs, values, times, strict=True):
-        v = jnp.concatenate(v) if v else jnp.zeros((0,))
-        t = np.concatenate(t) if t else np.zeros(0)
-        out[o.name] = o.finish(v, t)
-    return out
+    carry = (X0, H0, tuple(o.rest(shape) for o in obs))
+    _, outs = jax.lax.scan(chunk, carry, (size * jnp.arange(count), Wall))
+    result = {}
+    for o, (_, ends), e in zip(obs, local, outs, strict=True):
+        ends = (ends[None, :] + size * np.arange(count)[:, None]).ravel()
+        kept = np.flatnonzero(o.recorded(ends, first, plan.n_steps))
+        values = e.reshape(-1, *e.shape[2:])[kept]
+        result[o.name] = o.finish(values, o.stamps(ends[kept], dt))
+    return result

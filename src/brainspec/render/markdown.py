@@ -219,6 +219,8 @@ def experiment_markdown(exp) -> str:
     net = exp.network
     speed = net.parameters.get("conduction_speed")
     rows = [["nodes", net.number_of_nodes]]
+    if net.edges is not None:
+        rows.append(["edges", f"{net.edges.number_of_edges} (an edge list)"])
     if speed is not None:
         rows.append(["conduction speed", f"{speed.value} {speed.unit or ''}".strip()])
     parts += ["## Network", _table(["Setting", "Value"], rows)]

@@ -22,7 +22,7 @@ from brainspec.schema.dynamics import (
 )
 from brainspec.schema.experiment import Integration, Noise, SimulationExperiment
 from brainspec.schema.exploration import Exploration, ExplorationAxis
-from brainspec.schema.network import Coupling, Network, Node, Stimulus
+from brainspec.schema.network import Coupling, EdgeList, Network, Node, Stimulus
 from brainspec.schema.observation import Observation
 from brainspec.schema.optimization import FIC, FreeParameter, Optimization, Target
 
@@ -34,6 +34,7 @@ __all__ = [
     "DerivedParameter",
     "DerivedVariable",
     "Dynamics",
+    "EdgeList",
     "Equation",
     "Exploration",
     "ExplorationAxis",

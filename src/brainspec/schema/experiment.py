@@ -418,6 +418,25 @@ class SimulationExperiment(SpecModel):
         """
         return behaviour("SimulationExperiment.run")(self, backend, **options)
 
+    def estimate(self, backend: str = "auto"):
+        """What :meth:`run` will cost, before it runs: an
+        :class:`~brainspec.explore.estimate.Estimate` with ``.steps``, ``.members``,
+        ``.memory_bytes`` and ``.seconds`` (from a short calibration run on the backend
+        ``run(backend)`` would use; compiling apart, ``.compile_seconds``), in all and per
+        job (``.integration``, ``.explorations``). ``print()`` it for a summary.
+
+        Examples
+        --------
+        >>> from brainspec import Dynamics
+        >>> exp = SimulationExperiment(dynamics=Dynamics(
+        ...     state_variables={"x": {"equation": "-x", "initial_value": 1.0}}))
+        >>> exp.integration.step_size, exp.integration.duration = 0.1, 1.0
+        >>> cost = exp.estimate("numpy")
+        >>> cost.steps, cost.members, cost.memory_bytes  # 10 rows of x and their times
+        (10, 1, 160)
+        """
+        return behaviour("SimulationExperiment.estimate")(self, backend)
+
     def render(self, format: str = "yaml") -> str:
         """Render as ``"yaml"`` (lossless) or ``"markdown"`` (a report)."""
         return behaviour("SimulationExperiment.render")(self, format)

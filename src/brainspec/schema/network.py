@@ -21,6 +21,7 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, ClassVar, Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from brainspec.errors import SpecError
@@ -28,7 +29,7 @@ from brainspec.schema.base import QuietDefaults, SpecModel, behaviour
 from brainspec.schema.dynamics import Parameter
 from brainspec.schema.ontology import Curie, Iri
 
-__all__ = ["Coupling", "Network", "Node", "Stimulus"]
+__all__ = ["Coupling", "EdgeList", "Network", "Node", "Stimulus"]
 
 Matrix = list[list[float]]
 
@@ -59,12 +60,124 @@ def _check_matrix(name: str, matrix: Matrix, n: int, *, non_negative: bool) -> N
             f"{name} is {rows} x {rows} but the network has {n} nodes",
             hint="give one row and one column per node",
         )
-    for i, row in enumerate(matrix):
-        for j, value in enumerate(row):
-            if not math.isfinite(value):
-                raise SpecError(f"{name}[{i}][{j}] is {value}; every entry must be finite")
-            if non_negative and value < 0:
-                raise SpecError(f"{name}[{i}][{j}] is negative ({value}); lengths are >= 0")
+    values = np.asarray(matrix, dtype=float).reshape(rows, rows)  # checked in C, not per entry
+    bad = np.argwhere(~np.isfinite(values) | ((values < 0) if non_negative else False))
+    if bad.size:
+        i, j = (int(k) for k in bad[0])
+        value = values[i, j]
+        if not math.isfinite(value):
+            raise SpecError(f"{name}[{i}][{j}] is {value}; every entry must be finite")
+        raise SpecError(f"{name}[{i}][{j}] is negative ({value}); lengths are >= 0")
+
+
+class EdgeList(SpecModel):
+    """A sparse connectome: edge ``k`` runs from node ``sources[k]`` to node ``targets[k]``
+    with weight ``weights[k]`` over a tract of ``lengths[k]`` (optional, in the network's
+    ``distance_unit``); pairs not listed have weight 0. Each ``(target, source)`` pair is listed
+    at most once; the order is kept (the engine sorts by target, then source).
+
+    Examples
+    --------
+    >>> EdgeList(sources=[1, 0], targets=[0, 1], weights=[2.0, 1.0]).number_of_edges
+    2
+    >>> EdgeList(sources=[1, 1], targets=[0, 0], weights=[2.0, 1.0])
+    Traceback (most recent call last):
+    ...
+    brainspec.errors.SpecError: EdgeList: edges 0 and 1 both run from node 1 to node 0
+      hint: list each (target, source) pair once; add the weights of repeated edges
+    """
+
+    sources: list[int]
+    targets: list[int]
+    weights: list[float]
+    lengths: list[float] | None = None
+
+    @property
+    def number_of_edges(self) -> int:
+        """How many edges are listed."""
+        return len(self.weights)
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(sources, targets, weights, lengths)`` as numpy arrays, in the listed order
+        (``lengths`` is empty without lengths).
+
+        >>> [a.tolist() for a in EdgeList(sources=[1], targets=[0], weights=[2]).arrays()]
+        [[1], [0], [2.0], []]
+        """
+        lengths = self.lengths if self.lengths is not None else ()
+        return (
+            np.asarray(self.sources, dtype=np.int64),
+            np.asarray(self.targets, dtype=np.int64),
+            np.asarray(self.weights, dtype=float),
+            np.asarray(lengths, dtype=float),
+        )
+
+    @model_validator(mode="after")
+    def _check(self) -> EdgeList:
+        sources, targets, weights, lengths = self.arrays()
+        sizes = {"sources": sources.size, "targets": targets.size, "weights": weights.size}
+        if self.lengths is not None:
+            sizes["lengths"] = lengths.size
+        if len(set(sizes.values())) > 1:
+            raise SpecError(
+                "the columns have different lengths ("
+                + ", ".join(f"{k}: {v}" for k, v in sizes.items())
+                + ")",
+                hint="give one source, target, weight (and length) per edge",
+            )
+        for name, values in (("sources", sources), ("targets", targets)):
+            if values.size and values.min() < 0:
+                k = int(np.argmax(values < 0))
+                raise SpecError(
+                    f"{name}[{k}] is {values[k]}; node indices are >= 0",
+                    hint="nodes are numbered 0 to number_of_nodes - 1",
+                )
+        for name, values in (("weights", weights), ("lengths", lengths)):
+            if not np.isfinite(values).all():
+                k = int(np.argmin(np.isfinite(values)))
+                raise SpecError(
+                    f"{name}[{k}] is {values[k]}; every entry must be finite",
+                    hint="leave out an edge without a connection instead of a NaN",
+                )
+        if lengths.size and lengths.min() < 0:
+            k = int(np.argmax(lengths < 0))
+            raise SpecError(
+                f"lengths[{k}] is negative ({lengths[k]}); tract lengths are >= 0",
+                hint="lengths are distances along the tract, in the network's distance_unit",
+            )
+        order = np.lexsort((sources, targets))
+        same = (np.diff(sources[order]) == 0) & (np.diff(targets[order]) == 0)
+        if same.any():
+            a, b = sorted(int(k) for k in order[np.argmax(same) : np.argmax(same) + 2])
+            raise SpecError(
+                f"edges {a} and {b} both run from node {sources[a]} to node {targets[a]}",
+                hint="list each (target, source) pair once; add the weights of repeated edges",
+            )
+        return self
+
+    def check_nodes(self, n: int) -> None:
+        """Every node index is below ``n`` (the network's number of nodes)."""
+        for name, values in (("sources", self.sources), ("targets", self.targets)):
+            largest = max(values, default=-1)
+            if largest >= n:
+                k = values.index(largest)
+                raise SpecError(
+                    f"edges.{name}[{k}] is {largest} but the network has {n} nodes "
+                    f"(indices 0 to {n - 1})",
+                    hint="give number_of_nodes larger than the largest node index",
+                )
+
+    def to_data(self) -> dict[str, Any]:
+        """The columns as plain lists (copied whole, not entry by entry).
+
+        >>> EdgeList(sources=[1], targets=[0], weights=[2]).to_data()
+        {'sources': [1], 'targets': [0], 'weights': [2.0]}
+        """
+        data = {"sources": list(self.sources), "targets": list(self.targets)}
+        data["weights"] = list(self.weights)
+        if self.lengths is not None:
+            data["lengths"] = list(self.lengths)
+        return data
 
 
 class Network(QuietDefaults):
@@ -72,7 +185,15 @@ class Network(QuietDefaults):
 
     ``weights`` and ``lengths`` (tract lengths, in ``distance_unit``) are ``n x n``;
     ``centres`` is ``n x 3``. Delays are ``rint(length / conduction_speed / dt)`` steps. Leaving
-    out ``number_of_nodes`` takes it from the matrices; labels come from ``nodes``.
+    out ``number_of_nodes`` takes it from the matrices; labels come from ``nodes``. A sparse
+    connectome is ``edges`` (an :class:`EdgeList`) instead of the matrices, never both; it needs
+    ``number_of_nodes`` (or ``nodes``, ``centres``). :meth:`weight_matrix` and
+    :meth:`length_matrix` give either form as dense arrays; the engine reads
+    :func:`brainspec.network.edges`.
+
+    >>> sparse = Network(number_of_nodes=3, edges={"sources": [1], "targets": [0], "weights": [2]})
+    >>> sparse.weight_matrix().tolist()
+    [[0.0, 2.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
 
     ``delays`` says how an edge reads its delayed state: ``"round"`` (TVB's) at ``rint(d)``
     steps back, ``d = length / conduction_speed / dt``; ``"interpolate"`` linearly between the
@@ -100,6 +221,7 @@ class Network(QuietDefaults):
     delays: Literal["round", "interpolate"] = "round"
     weights: Matrix | None = None
     lengths: Matrix | None = None
+    edges: EdgeList | None = None
     centres: list[list[float]] | None = None
     source: str | None = None
 
@@ -112,6 +234,11 @@ class Network(QuietDefaults):
         for given in (self.weights, self.lengths, self.centres, self.nodes or None):
             if n is None and given is not None:
                 n = len(given)
+        if n is None and self.edges is not None:
+            raise SpecError(
+                "an edge list (edges) needs number_of_nodes",
+                hint="give number_of_nodes (nodes without edges have no entry in the list)",
+            )
         n = n or 1
         if self.number_of_nodes is None:
             self.number_of_nodes = n
@@ -122,6 +249,8 @@ class Network(QuietDefaults):
                 f"number_of_nodes is {n} but {len(self.nodes)} nodes are listed",
                 hint="make them agree, or leave out number_of_nodes",
             )
+        if self.edges is not None:
+            self._check_edges(n)
         if self.weights is not None:
             _check_matrix("weights", self.weights, n, non_negative=False)
         if self.lengths is not None:
@@ -136,6 +265,56 @@ class Network(QuietDefaults):
         if speed is not None and not (isinstance(speed.value, float) and speed.value > 0):
             raise SpecError("conduction_speed must be one positive number")
         return self
+
+    def _check_edges(self, n: int) -> None:
+        if self.weights is not None or self.lengths is not None:
+            raise SpecError(
+                "the network has both matrices (weights, lengths) and an edge list (edges)",
+                hint="give one form: dense weights/lengths, or edges for a sparse network",
+            )
+        self.edges.check_nodes(n)
+
+    @property
+    def has_weights(self) -> bool:
+        """Whether the network has a connectome (dense ``weights`` or ``edges``)."""
+        return self.weights is not None or self.edges is not None
+
+    @property
+    def has_lengths(self) -> bool:
+        """Whether the network has tract lengths (dense ``lengths`` or ``edges.lengths``)."""
+        return self.lengths is not None or (
+            self.edges is not None and self.edges.lengths is not None
+        )
+
+    def weight_matrix(self) -> np.ndarray | None:
+        """The weights as a dense ``n x n`` array (``[i, j]``: edge ``j -> i``) of either form;
+        None without weights. For small uses: a sparse network is ``n^2`` numbers here.
+
+        >>> Network(weights=[[0, 1], [2, 0]]).weight_matrix().tolist()
+        [[0.0, 1.0], [2.0, 0.0]]
+        """
+        return self._matrix(self.weights, "weights")
+
+    def length_matrix(self) -> np.ndarray | None:
+        """The tract lengths as a dense ``n x n`` array of either form (0 where no edge is
+        listed); None without lengths.
+
+        >>> edges = {"sources": [1], "targets": [0], "weights": [2], "lengths": [9]}
+        >>> Network(number_of_nodes=2, edges=edges).length_matrix().tolist()
+        [[0.0, 9.0], [0.0, 0.0]]
+        """
+        return self._matrix(self.lengths, "lengths")
+
+    def _matrix(self, dense: Matrix | None, name: str) -> np.ndarray | None:
+        if dense is not None:
+            return np.asarray(dense, dtype=float)
+        if self.edges is None or getattr(self.edges, name) is None:
+            return None
+        n = self.number_of_nodes
+        sources, targets, weights, lengths = self.edges.arrays()
+        out = np.zeros((n, n))
+        out[targets, sources] = weights if name == "weights" else lengths
+        return out
 
     @property
     def labels(self) -> list[str]:

@@ -1,0 +1,342 @@
+"""Gradients through the whole pipeline on jax (brainspec.optimize.differentiable, .gradient):
+the forward model against the numpy pipeline, gradients against central finite differences,
+a recovery with Adam, the Wong-Wang singularity, the refusals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("jax")
+pytest.importorskip("optax")
+
+from brainspec import Dynamics, SimulationExperiment  # noqa: E402
+from brainspec.errors import SpecError  # noqa: E402
+from brainspec.optimize.differentiable import differentiable  # noqa: E402
+from brainspec.optimize.fit import loss  # noqa: E402
+from brainspec.optimize.gradient import run_adam, search_slope, value_and_grad  # noqa: E402
+from brainspec.schema import (  # noqa: E402
+    Coupling,
+    FreeParameter,
+    Network,
+    Noise,
+    Observation,
+    Optimization,
+    Target,
+)
+
+
+def _network(n: int, seed: int, **options) -> Network:
+    rng = np.random.default_rng(seed)
+    w = rng.uniform(0.2, 1.0, (n, n))
+    np.fill_diagonal(w, 0.0)
+    lengths = rng.uniform(5.0, 40.0, (n, n))
+    lengths = (lengths + lengths.T) / 2
+    np.fill_diagonal(lengths, 0.0)
+    return Network(weights=w.tolist(), lengths=lengths.tolist(), **options)
+
+
+def _wong_wang(n=5, delays="round") -> SimulationExperiment:
+    exp = SimulationExperiment(
+        dynamics="ReducedWongWang", network=_network(n, 3, delays=delays),
+        coupling=Coupling.from_db("Linear", parameters={"a": 0.5}),
+    )  # fmt: skip
+    exp.integration.step_size = 0.5
+    exp.integration.noise = Noise(intensity={"S": 0.01}, seed=7)
+    return exp
+
+
+def _without_fits(exp):
+    out = exp.model_copy(deep=True)
+    out.optimizations = {}
+    return out
+
+
+def test_forward_equals_the_numpy_pipeline_with_bold_and_fc():
+    """A noisy delayed Wong-Wang network: BOLD (short TR, warm-up, after a transient), its FC
+    and a temporal average, and the weighted loss, as experiment.run('numpy') and fit.loss."""
+    n = 5
+    exp = _wong_wang(n)
+    exp.integration.duration, exp.integration.transient_time = 3000.0, 100.0
+    exp.observations = {
+        "bold": Observation(kind="bold", period=50.0, expression="S",
+                            parameters={"warmup": {"value": 500.0}}),
+        "fc": Observation(kind="functional_connectivity"),
+        "avg": Observation(kind="temporal_average", period=10.0),
+    }  # fmt: skip
+    rng = np.random.default_rng(0)
+    fc_data = np.corrcoef(rng.standard_normal((n, 40)))
+    avg_data = rng.uniform(0.0, 0.3, (290, n))
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={"coupling.a": FreeParameter(value=0.5, lo=0.0, hi=2.0),
+                         "w": FreeParameter(value=0.6, lo=0.0, hi=1.0)},
+        targets={"fc": Target(observation="fc", data=fc_data),
+                 "avg": Target(observation="avg", data=avg_data, loss="rmse", weight=0.5)},
+        method="adam",
+    )  # fmt: skip
+    forward = differentiable(exp, "fit")
+    values = {"coupling.a": 0.5, "w": 0.6}
+    ours = forward.observations(values)
+    theirs = _without_fits(exp).run("numpy").observations
+    for name in ("bold", "fc", "avg"):
+        expected = theirs[name].data.values
+        assert ours[name].shape == expected.shape
+        np.testing.assert_allclose(ours[name], expected, rtol=0, atol=1e-10)
+    assert np.ptp(ours["bold"]) > 1e-3  # the BOLD varies: not a comparison of constants
+    expected = loss("correlation", theirs["fc"].data.values, fc_data) + 0.5 * loss(
+        "rmse", theirs["avg"].data.values, avg_data
+    )
+    assert abs(forward.loss(values) - expected) < 1e-10
+    # another coupling changes the loss: the traced value is used
+    assert abs(forward.loss({"coupling.a": 1.0, "w": 0.6}) - expected) > 1e-4
+
+
+@pytest.fixture(scope="module")
+def delayed():
+    """A small noisy Wong-Wang network with interpolated delays, its Forward and a point."""
+    n = 4
+    exp = _wong_wang(n, delays="interpolate")
+    exp.integration.duration = 600.0
+    exp.observations = {"S": Observation(kind="temporal_average", period=5.0)}
+    data = np.random.default_rng(1).uniform(0.0, 0.3, (120, n))
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={
+            "w": FreeParameter(value=0.6, lo=0.0, hi=1.0),
+            "coupling.a": FreeParameter(value=0.5, lo=0.0, hi=2.0),
+            "network.conduction_speed": FreeParameter(value=3.0, lo=1.0, hi=10.0),
+            "I_o": FreeParameter(value=0.33, lo=0.0, hi=1.0, per_node=True),
+        },
+        targets={"S": Target(observation="S", data=data, loss="rmse")},
+        method="adam",
+    )
+    forward = differentiable(exp, "fit")
+    values = {"w": 0.6, "coupling.a": 0.5, "network.conduction_speed": 2.7,
+              "I_o": np.array([0.33, 0.31, 0.36, 0.3])}  # fmt: skip
+    return exp, forward, values, forward.value_and_grad(values)
+
+
+@pytest.mark.parametrize(
+    "name, h", [("w", 1e-6), ("coupling.a", 1e-6), ("network.conduction_speed", 1e-5)]
+)
+def test_gradient_equals_central_differences(delayed, name, h):
+    _, forward, values, (_, _, grads) = delayed
+    up, down = dict(values), dict(values)
+    up[name], down[name] = values[name] + h, values[name] - h
+    fd = (forward.loss(up) - forward.loss(down)) / (2 * h)
+    assert abs(grads[name]) > 1e-4  # a gradient that matters
+    assert abs(grads[name] - fd) <= 1e-6 * abs(fd) + 1e-9
+
+
+def test_per_node_gradient_equals_central_differences(delayed):
+    _, forward, values, (_, _, grads) = delayed
+    g = grads["I_o"]
+    assert g.shape == (4,)
+    h = 1e-6
+    for i in range(4):
+        up, down = dict(values), dict(values)
+        up["I_o"], down["I_o"] = values["I_o"].copy(), values["I_o"].copy()
+        up["I_o"][i] += h
+        down["I_o"][i] -= h
+        fd = (forward.loss(up) - forward.loss(down)) / (2 * h)
+        assert abs(g[i] - fd) <= 1e-6 * abs(fd) + 1e-9
+
+
+def test_interpolated_forward_equals_numpy_at_another_speed(delayed):
+    """The traced delays (from the traced speed) read the history as the engine does."""
+    exp, forward, values, _ = delayed
+    other = _without_fits(exp)
+    other.network.conduction_speed = 2.7
+    other.dynamics.parameters["I_o"].value = values["I_o"].tolist()
+    expected = other.run("numpy").observations["S"].data.values
+    np.testing.assert_allclose(forward.observations(values)["S"], expected, rtol=0, atol=1e-12)
+
+
+def test_a_speed_slower_than_the_history_is_refused(delayed):
+    _, forward, values, _ = delayed
+    with pytest.raises(SpecError, match="delay history"):
+        forward.loss(values | {"network.conduction_speed": 0.5})
+
+
+def _decay(duration=2.0, **optimization):
+    d = Dynamics(state_variables={"x": {"equation": "k - x", "initial_value": 0.0}},
+                 parameters={"k": {"value": 1.0}})  # fmt: skip
+    exp = SimulationExperiment(dynamics=d, observations={"x": Observation(kind="raw")})
+    exp.integration.step_size, exp.integration.duration = 0.1, duration
+    rows = round(duration / 0.1)
+    exp.optimizations["k"] = Optimization(
+        free_parameters={"k": FreeParameter(value=1.0, lo=0.0, hi=5.0)},
+        targets={"x": Target(observation="x", data=np.zeros((rows, 1)), loss="rmse")},
+        method="adam", **optimization,
+    )  # fmt: skip
+    return exp
+
+
+def test_truncated_gradient_follows_one_step_back():
+    """With truncate=1 each row's gradient is its last step's alone: Heun's x' = k - x gives
+    d x_{n+1} / d k = dt - dt**2 / 2 per step, so d rmse / d k = mean(x (dt - dt^2/2)) / rmse."""
+    exp = _decay()
+    full = value_and_grad(exp, "k")
+    cut = value_and_grad(exp, "k", truncate=1)
+    x = cut.forward.observations({"k": 2.0})["x"][:, 0]
+    rmse, g = cut({"k": 2.0})
+    dt = 0.1
+    assert abs(g["k"] - np.mean(x * (dt - dt**2 / 2)) / rmse) < 1e-12
+    assert full({"k": 2.0})[1]["k"] > 2 * g["k"]  # the whole history counts more
+
+
+def test_checkpointing_does_not_change_the_gradient():
+    exp = _decay(duration=5.0)
+    one = value_and_grad(exp, "k", checkpoint=False)({"k": 1.5})
+    two = value_and_grad(exp, "k", chunk_steps=7)({"k": 1.5})
+    assert abs(one[0] - two[0]) < 1e-13 and abs(one[1]["k"] - two[1]["k"]) < 1e-12
+
+
+def test_value_and_grad_takes_the_start_values_for_left_out_parameters():
+    exp = _decay()
+    f = value_and_grad(exp, "k")
+    assert f({}) == f({"k": 1.0})
+    with pytest.raises(SpecError, match="unknown parameters kk"):
+        f({"kk": 1.0})
+
+
+@pytest.mark.parametrize(
+    "parameter",
+    [FreeParameter(value=1.0, lo=0.0, hi=2.0), FreeParameter(value=1.0, transform="log"),
+     FreeParameter(value=1.0, lo=0.5, hi=4.0, transform="log"), FreeParameter(value=1.0)],
+)  # fmt: skip
+def test_search_slope_is_the_derivative_of_from_search(parameter):
+    for z in (-1.3, 0.2, 1.1):
+        h = 1e-6
+        fd = (parameter.from_search(z + h) - parameter.from_search(z - h)) / (2 * h)
+        assert abs(search_slope(parameter, z) - fd) < 1e-7
+
+
+def test_wong_wang_singularity_has_a_finite_gradient():
+    """At a x = b the transfer function is 0/0 (limit 1/d): as written its gradient is NaN;
+    the differentiable kernel's is finite and is the finite difference of the loss."""
+    import jax
+
+    from brainspec.backends.jax import compile_kernel, x64
+
+    d = Dynamics.from_db("ReducedWongWang")
+    p = {k: v.value for k, v in d.parameters.items()}
+    s0 = 0.1
+    singular = p["b"] / p["a"] - p["w"] * p["J_N"] * s0  # I_o with a x = b at S = s0
+    exp = SimulationExperiment(dynamics=d, observations={"S": Observation(kind="raw")})
+    exp.integration.step_size, exp.integration.duration = 0.1, 1.0
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={"I_o": FreeParameter(value=singular, lo=0.0, hi=1.0)},
+        targets={"S": Target(observation="S", data=np.zeros((10, 1)), loss="rmse")},
+        method="adam",
+    )
+    forward = differentiable(exp, "fit")
+    names = forward.plan.kernel.program.parameters
+    args = [p[name] for name in names]
+    i = names.index("I_o")
+
+    def rate(kernel_scope, value):
+        call = list(args)
+        call[i] = value
+        return kernel_scope["dfun"](s0, *call, 0.0, 0.0, 0.0)[0]
+
+    with x64():
+        naive = jax.grad(lambda v: rate(compile_kernel(forward.plan.kernel), v))(singular)
+        smooth = jax.grad(lambda v: rate(forward.scope, v))(singular)
+        value = rate(forward.scope, singular)
+    assert np.isnan(naive) and np.isfinite(smooth)
+    expected = -(1.0 / p["d"]) * p["gamma"] * (s0 - 1.0)  # dS/dt at H = 1/d, minus S/tau_s
+    assert abs(float(value) - (expected - s0 / p["tau_s"])) < 1e-15
+    _, _, grads = forward.value_and_grad({"I_o": singular})
+    h = 1e-6
+    fd = (forward.loss({"I_o": singular + h}) - forward.loss({"I_o": singular - h})) / (2 * h)
+    assert np.isfinite(grads["I_o"]) and abs(grads["I_o"] - fd) <= 1e-6 * abs(fd)
+
+
+def _linear_network(n=5) -> SimulationExperiment:
+    d = Dynamics(
+        state_variables={"x": {"equation": "-k*x + c", "coupling_variable": True,
+                               "initial_value": 0.0}},
+        parameters={"k": {"value": 0.1}}, coupling_inputs={"c": {}},
+    )  # fmt: skip
+    exp = SimulationExperiment(
+        dynamics=d, network=_network(n, 5),
+        coupling=Coupling(post_expression="a*gx", parameters={"a": {"value": 0.03}}),
+    )  # fmt: skip
+    exp.integration.step_size, exp.integration.duration = 1.0, 2000.0
+    exp.integration.transient_time = 100.0
+    exp.integration.noise = Noise(intensity=0.1, seed=11)
+    exp.observations = {"fc": Observation(kind="functional_connectivity")}
+    return exp
+
+
+def test_adam_recovers_a_global_coupling_and_a_regional_parameter():
+    """Synthetic FC from G* = 0.05 and regional decays k*; Adam from G = 0.02, k = 0.1 lands
+    near both (the fit draws the noise of the synthetic run: the loss is 0 at the truth)."""
+    truth_g, truth_k = 0.05, np.array([0.1, 0.2, 0.1, 0.15, 0.1])
+    synthetic = _linear_network()
+    synthetic.coupling.parameters["a"].value = truth_g
+    synthetic.dynamics.parameters["k"].value = truth_k.tolist()
+    fc = synthetic.run("numpy").observations["fc"].data.values
+    exp = _linear_network()
+    exp.coupling.parameters["a"].value = 0.02
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={
+            "coupling.a": FreeParameter(value=0.02, lo=0.0, hi=0.2),
+            "k": FreeParameter(value=0.1, lo=0.02, hi=0.5, per_node=True),
+        },
+        targets={"fc": Target(observation="fc", data=fc, loss="rmse")},
+        method="adam", max_steps=150, learning_rate=0.05,
+    )  # fmt: skip
+    fit = run_adam(exp, "fit")
+    assert fit.history["loss"][0] > 20 * fit.loss
+    assert abs(fit.best["coupling.a"] - truth_g) < 0.1 * truth_g
+    np.testing.assert_allclose(fit.best["k"], truth_k, rtol=0.1)
+    assert fit.history["value"].sizes == {"step": 150, "parameter": 6}
+    assert set(fit.history) >= {"loss", "best_loss", "target_loss", "gradient_norm", "wall_time"}
+    best = fit.best_experiment
+    assert best.dynamics.parameters["k"].value == fit.best["k"] and not best.optimizations
+    assert best.integration.noise.seed == 11  # its run is the fit's best point
+
+
+def test_unsupported_observation_kind_is_refused():
+    exp = _wong_wang(3)
+    exp.integration.duration = 100.0
+    exp.observations = {"psd": Observation(kind="spectrum")}
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={"w": FreeParameter(value=0.6, lo=0.0, hi=1.0)},
+        targets={"psd": Target(observation="psd", data=[[0.0]], loss="rmse")}, method="adam",
+    )  # fmt: skip
+    with pytest.raises(SpecError, match="'psd' is of kind 'spectrum'.*gradient does not go"):
+        differentiable(exp, "fit")
+    exp.observations = {"fc": Observation(kind="functional_connectivity", source="meg"),
+                        "meg": Observation(kind="fcd")}  # fmt: skip
+    exp.optimizations["fit"].targets = {"fc": Target(observation="fc", data=np.eye(3))}
+    with pytest.raises(SpecError, match="'meg' is of kind 'fcd'"):
+        differentiable(exp, "fit")
+
+
+def test_speed_with_rounded_delays_is_refused():
+    exp = _wong_wang(3)
+    exp.integration.duration = 100.0
+    exp.observations = {"S": Observation(kind="raw")}
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={"network.conduction_speed": FreeParameter(value=3.0, lo=1.0, hi=9.0)},
+        targets={"S": Target(observation="S", data=np.zeros((200, 3)), loss="rmse")},
+        method="adam",
+    )  # fmt: skip
+    with pytest.raises(SpecError, match="rounded delays") as err:
+        differentiable(exp, "fit")
+    assert "delays='interpolate'" in err.value.hint
+
+
+def test_per_node_coupling_parameter_is_refused():
+    exp = _wong_wang(3)
+    exp.integration.duration = 100.0
+    exp.observations = {"S": Observation(kind="raw")}
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={"coupling.a": FreeParameter(value=0.5, lo=0.0, hi=1.0, per_node=True)},
+        targets={"S": Target(observation="S", data=np.zeros((200, 3)), loss="rmse")},
+        method="adam",
+    )  # fmt: skip
+    with pytest.raises(SpecError, match="only model parameters have a value per node"):
+        differentiable(exp, "fit")
