@@ -76,8 +76,8 @@ if __name__ == "__main__":
     import brainspec.backends.numba  # noqa: F401 - imports are not part of a run
 
     xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
-    baseline = best_of(numpy_traced_sweep, repeat=1)
     expected = numpy_traced_sweep()
+    baseline = best_of(numpy_traced_sweep, repeat=2)
     floor = best_of(write_once, repeat=2)
     print(f"writing the 480 MB trace once: {floor * 1e3:.1f} ms ({floor / baseline:.2f} of numpy)")
     for backend in ("auto", "llvm", "numba"):
@@ -89,7 +89,7 @@ if __name__ == "__main__":
         got = data.transpose("time", "variable", "mu").values
         np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-9)
         del data, got
-        warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
+        warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=3)
         report(f"JR 1000 mu x 10k steps traced, {backend} first run vs numpy", first, baseline, 0.5)
         report(
             f"JR 1000 mu x 10k steps traced, {backend} repeated run vs numpy", warm, baseline, 0.15

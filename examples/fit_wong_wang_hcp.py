@@ -8,14 +8,13 @@ group's empirical FC (Pearson's r of the upper triangles). The steps:
 1. the model as it comes (every region's inhibitory weight J_i = 1) at the starting coupling;
 2. feedback inhibition control (FIC) there: each region's J_i tuned so that its excitatory rate
    sits at 3 Hz (:func:`brainspec.optimize.fic`);
-3. CMA-ES fits the global coupling G with those weights held (``experiment.optimizations``,
-   every generation one batched exploration, the same noise in every evaluation);
-4. FIC again at the fitted coupling (the weights FIC needs grow with G), and the FC of the
-   tuned network there.
-
-FIC belongs before every evaluation of the fit, at that evaluation's G
-(``Optimization(tuners=[FIC()])``); here it runs at the start and at the fitted coupling, and
-the fit in between holds the start's weights.
+3. two CMA-ES fits of the global coupling G (``experiment.optimizations``, run by
+   ``experiment.run()``: every generation one batched exploration, the same noise in every
+   evaluation): one with the weights of step 2 held, and one as FIC asks for it,
+   ``Optimization(tuners=[FIC()])``: every candidate G tuned by FIC before it runs (all
+   candidates of a generation in one batched run per FIC iteration). The weights FIC needs
+   grow with G, so a fit that holds them lets the rates drift away from 3 Hz as G moves; FIC
+   at the held fit's G shows what that fit was worth.
 
     python examples/fit_wong_wang_hcp.py --out wong-wang-output [--quick]
 
@@ -45,9 +44,10 @@ G_BOUNDS = (0.05, 0.6)
 TR = 720.0
 
 
-def wong_wang(network, duration: float) -> SimulationExperiment:
+def wong_wang(network, duration: float, warmup: float) -> SimulationExperiment:
     """ReducedWongWangExcInh on ``network``, dt 1 ms, noise 0.01 on both gating variables,
-    BOLD of S_e every TR and its FC, and the mean S_e (for the rates)."""
+    BOLD of S_e every TR (the first ``warmup`` ms dropped) and its FC, and the mean S_e (for
+    the rates)."""
     exp = SimulationExperiment(
         dynamics=load_model("ReducedWongWangExcInh"), network=network, coupling="Linear"
     )
@@ -57,7 +57,9 @@ def wong_wang(network, duration: float) -> SimulationExperiment:
     exp.integration.duration = duration
     exp.integration.noise = Noise(intensity={"S_e": 0.01, "S_i": 0.01}, seed=1)
     exp.observations = {
-        "bold": Observation(kind="bold", period=TR, expression="S_e"),
+        "bold": Observation(
+            kind="bold", period=TR, expression="S_e", parameters={"warmup": {"value": warmup}}
+        ),
         "fc": Observation(kind="functional_connectivity"),
         "mean_S_e": Observation(kind="temporal_average", period=duration, variables=["S_e"]),
     }
@@ -100,15 +102,17 @@ def main(out: Path, quick: bool = False) -> dict[str, float]:
     print(f"HCP group ({data.bold.sizes['subject']} subjects): {data.network.number_of_nodes} "
           f"regions. {data.terms}")  # fmt: skip
     # 3 minutes of BOLD (250 TRs, of which the first 20 s are the hemodynamics' warm-up);
-    # --quick: 30 s, enough to exercise every step but not for a meaningful FC
-    duration = 30_000.0 if quick else 180_000.0
-    tuning = FIC(duration=1200.0, transient=600.0, tolerance=0.01, max_iterations=8 if quick
+    # --quick: 10 s after a 2 s warm-up, enough to exercise every step, not for a meaningful FC
+    duration, warmup = (12_000.0, 2_000.0) if quick else (180_000.0, 20_000.0)
+    tuning = FIC(duration=1200.0, transient=600.0, tolerance=0.01, max_iterations=5 if quick
                  else 50)  # fmt: skip
+    steps, population = (1, 2) if quick else (6, 4)
     print(f"simulated time per run: {duration / 1000:g} s at dt 1 ms "
-          f"({int((duration - 20_000) / TR)} BOLD samples after the warm-up)")  # fmt: skip
+          f"({int((duration - warmup) / TR)} BOLD samples after the warm-up); CMA-ES: {steps} "
+          f"generations of {population}")  # fmt: skip
 
     # 1. as it comes
-    exp = wong_wang(data.network, duration)
+    exp = wong_wang(data.network, duration, warmup)
     before = exp.run()
     r_before = describe(f"1. G = {G_START}, J_i = 1", before, empirical)
 
@@ -118,55 +122,57 @@ def main(out: Path, quick: bool = False) -> dict[str, float]:
           f"{np.abs(tuned.error).max():.4f} Hz (noise-free), J_i {tuned.values.min():.3f} to "
           f"{tuned.values.max():.3f}")  # fmt: skip
 
-    # 3. CMA-ES fits G with the start's weights held; experiment.run() also runs the main
-    #    integration: the FIC-tuned network at the starting coupling
+    # 3. the fits; the main integration is the tuned network at the starting G
     exp = tuned.experiment
-    exp.optimizations["G"] = Optimization(
-        free_parameters={"G": FreeParameter(value=G_START, lo=G_BOUNDS[0], hi=G_BOUNDS[1])},
-        targets={"fc": Target(observation="fc", data="hcp:group:fc")},
-        method="cma",
-        max_steps=2 if quick else 6,
-        population=2 if quick else 4,
-        sigma=0.8,
-        seed=0,
-    )
+    for name, tuners in (("held", []), ("fic", [tuning])):
+        exp.optimizations[name] = Optimization(
+            free_parameters={"G": FreeParameter(value=G_START, lo=G_BOUNDS[0], hi=G_BOUNDS[1])},
+            targets={"fc": Target(observation="fc", data="hcp:group:fc")},
+            method="cma", max_steps=steps, population=population, sigma=0.8, seed=0,
+            tuners=tuners,
+        )  # fmt: skip
     result = exp.run()
     describe(f"   G = {G_START}, J_i by FIC", result, empirical)
-    fit = result.optimizations["G"]
+    held = result.optimizations["held"]
+    G_held = held.best["G"]
+    r_held = describe(f"3. fitted G = {G_held:.3f}, J_i held", held.best_result, empirical)
+    retuned = fic(held.best_experiment, tuning)
+    print(f"   FIC at G = {G_held:.3f}: {retuned.iterations} iterations, largest |rate - 3 Hz| "
+          f"{np.abs(retuned.error).max():.4f} Hz, mean J_i {tuned.values.mean():.3f} -> "
+          f"{retuned.values.mean():.3f}")  # fmt: skip
+    describe(f"   G = {G_held:.3f}, J_i by FIC there", retuned.experiment.run(), empirical)
+    fit = result.optimizations["fic"]
     G_fit = fit.best["G"]
-    r_fit = describe(f"3. fitted G = {G_fit:.3f}, J_i by FIC at {G_START}", fit.best_result,
-                     empirical)  # fmt: skip
+    after = fit.best_result
+    J_fit = np.asarray(after.experiment.dynamics.parameters["J_i"].value)
+    r_after = describe(f"   fitted G = {G_fit:.3f} with FIC (mean J_i {J_fit.mean():.3f})", after,
+                       empirical)  # fmt: skip
     fig = fit.plot()
     fig.savefig(out / "fit_wong_wang_hcp_fit.png", dpi=110)
     plt.close(fig)
 
-    # 4. FIC at the fitted coupling
-    retuned = fic(fit.best_experiment, tuning)
-    print(f"4. FIC at G = {G_fit:.3f}: {retuned.iterations} iterations, largest |rate - 3 Hz| "
-          f"{np.abs(retuned.error).max():.4f} Hz, mean J_i {tuned.values.mean():.3f} -> "
-          f"{retuned.values.mean():.3f}")  # fmt: skip
-    after = retuned.experiment.run()
-    r_after = describe(f"   fitted G = {G_fit:.3f}, J_i by FIC there", after, empirical)
-
-    print(f"FC correlation before: {r_before:.3f}, after: {r_after:.3f} "
-          f"(fit with the start's weights: {r_fit:.3f}; published: tvboptim's tutorial 0.35 "
-          f"with a global coupling and weight, neurolib's fits about 0.5)")  # fmt: skip
+    print(f"FC correlation before: {r_before:.3f}, after: {r_after:.3f} (G = {G_fit:.3f} with "
+          f"FIC; the fit with the start's weights held: {r_held:.3f} at G = {G_held:.3f}; "
+          "published: tvboptim's tutorial 0.35 with a global coupling and weight, neurolib's "
+          "fits about 0.5)")  # fmt: skip
 
     fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.8), layout="constrained")
     plot_matrix(empirical, axes[0], title="empirical FC (HCP group)")
     plot_matrix(before.observations["fc"].data, axes[1],
                 title=f"before: G = {G_START}, J_i = 1 (r = {r_before:.2f})")  # fmt: skip
     plot_matrix(after.observations["fc"].data, axes[2],
-                title=f"after: G = {G_fit:.3f}, FIC (r = {r_after:.2f})")  # fmt: skip
+                title=f"after: G = {G_fit:.3f} with FIC (r = {r_after:.2f})")  # fmt: skip
     fig.savefig(out / "fit_wong_wang_hcp_fc.png", dpi=110)
     plt.close(fig)
     print(f"figures in {out} ({time.perf_counter() - start:.0f} s)")
-    return {"before": r_before, "after": r_after, "fit": r_fit, "G": G_fit}
+    return {"before": r_before, "after": r_after, "held": r_held, "G": G_fit}
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("wong-wang-output"))
-    parser.add_argument("--quick", action="store_true", help="30 s runs, a 2-step fit")
+    parser.add_argument(
+        "--quick", action="store_true", help="12 s runs, one generation of 2: a smoke test"
+    )
     args = parser.parse_args()
     main(args.out, quick=args.quick)

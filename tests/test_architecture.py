@@ -91,6 +91,7 @@ def test_the_specification_and_result_classes_act_through_the_facade():
         "Network": ["from_matrices", "list_db", "from_db", "from_tvb", "to_tvb"],
         "Coupling": ["list_db", "from_db", "from_tvb", "to_tvb", "from_yaml"],
         "Continuation": ["from_yaml"],
+        "FIC": ["tune"],
         "Observation": ["kind"],
         "IntegrationResult": ["plot"],
         "ExplorationResult": ["plot"],

@@ -271,12 +271,12 @@ def sweep(keep="trace", n=200, **options) -> SimulationExperiment:
 
 
 def test_kept_traces_refused_with_a_fix(monkeypatch):
-    exp = sweep()  # 200 members x 1000 rows: 1.6 MB kept, gathered (x2) with a one-node copy
-    monkeypatch.setenv(ENVIRONMENT, "2 MB")
+    exp = sweep()  # 200 members x 1000 rows: 1.6 MB kept, written once into the result
+    monkeypatch.setenv(ENVIRONMENT, "1 MB")
     message = refused(
         lambda: execute.run_exploration(exp, "e", backend="numpy"),
         "the traces exploration 'e' keeps (200 members x 1000 rows x 1 state variable x 1 node",
-        "4.8 MB",
+        "1.6 MB",
     )
     assert "keep=['mean', 'std']" in message and "store=" in message and "subsample" in message
     # what the message suggests fits
@@ -293,11 +293,11 @@ def test_kept_traces_accepted_under_the_default():
 
 def test_kept_reductions_of_many_members_refused(monkeypatch):
     exp = sweep(keep=["final", "mean", "std", "min", "max", "ptp"], n=10_000)
-    monkeypatch.setenv(ENVIRONMENT, "1 MB")  # the values fit (880 kB), the kept data not
+    monkeypatch.setenv(ENVIRONMENT, "900 kB")  # the values fit (880 kB), the kept data not
     message = refused(
         lambda: execute.run_exploration(exp, "e", backend="numpy"),
         "the reductions exploration 'e' keeps (10000 members x 6 reductions",
-        "1.4 MB",
+        "960.0 kB",  # the chunks' results and the array they are gathered into
     )
     assert "fewer members" in message and "store=" in message
 
@@ -305,7 +305,7 @@ def test_kept_reductions_of_many_members_refused(monkeypatch):
 def test_a_store_is_not_refused_for_the_total(monkeypatch, tmp_path):
     pytest.importorskip("zarr")
     exp = sweep(n=20)
-    monkeypatch.setenv(ENVIRONMENT, "200 kB")  # 20 x 1000 rows x 24 bytes = 480 kB gathered
+    monkeypatch.setenv(ENVIRONMENT, "150 kB")  # 20 x 1000 rows x 8 bytes = 160 kB kept
     refused(lambda: execute.run_exploration(exp, "e", backend="numpy"), "store=")
     result = execute.run_exploration(exp, "e", backend="numpy", store=tmp_path / "s.zarr")
     assert result.data.shape == (20, 1000, 1)

@@ -176,6 +176,13 @@ def _plot_optimization(result, **options):
     return plot_optimization(result, **options)
 
 
+@_provides("FIC.tune")
+def _tune_fic(spec, experiment, parameter_values=None, *, backend="auto"):
+    from brainspec.optimize.fic import fic_values
+
+    return fic_values(experiment, parameter_values, spec, backend=backend)
+
+
 # -- running ------------------------------------------------------------------------------------
 @_provides("SimulationExperiment.run")
 def _run(experiment, backend: str = "auto", **options):

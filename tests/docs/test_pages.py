@@ -171,7 +171,9 @@ def rendered_paths(griffe_root) -> set[str]:
     the functions and classes of its ``__all__`` (a name that is a submodule renders as one)."""
     paths = set()
     for target in reference_targets():
-        obj = griffe_root[target.removeprefix("brainspec.")] if target != "brainspec" else griffe_root
+        obj = (
+            griffe_root[target.removeprefix("brainspec.")] if target != "brainspec" else griffe_root
+        )
         obj = obj.final_target if obj.is_alias else obj
         paths.add(obj.path)
         if obj.is_module:

@@ -16,7 +16,15 @@ import scipy.sparse as sp
 from brainspec import Dynamics, SimulationExperiment, SpecError
 from brainspec.backends.registry import available
 from brainspec.engine.run import make_plan, sweepable_parameters
-from brainspec.network import edges, from_bids, from_csv, from_matrices, from_npz, from_tvb_zip
+from brainspec.network import (
+    delays_in_steps,
+    edges,
+    from_bids,
+    from_csv,
+    from_matrices,
+    from_npz,
+    from_tvb_zip,
+)
 from brainspec.schema import Coupling, EdgeList, Network
 
 N = 24
@@ -26,9 +34,9 @@ def connectome(n: int = N, density: float = 0.15, seed: int = 3):
     """A random directed connectome: CSR weights with an explicit zero and no self-loops, and
     lengths (mm) at the same entries."""
     rng = np.random.default_rng(seed)
-    w = sp.random_array((n, n), density=density, rng=rng, format="csr")
-    w.setdiag(0.0)
-    w.eliminate_zeros()
+    w = sp.random_array((n, n), density=density, rng=rng, format="coo")
+    loop = w.row == w.col
+    w = sp.csr_array((w.data[~loop], (w.row[~loop], w.col[~loop])), shape=(n, n))
     lengths = w.copy()
     lengths.data = rng.uniform(1.0, 40.0, lengths.nnz)
     w.data[0] = 0.0  # a stored zero: no edge, as in the dense matrix
@@ -86,7 +94,7 @@ def test_sparse_network_runs_bit_for_bit_like_the_dense_one(backend):
     shuffled = edge_form(w, lengths, np.random.default_rng(0).permutation(w.nnz - 1))
     assert dense.edges is None and sparse.weights is None and sparse.edges is not None
     reference = trace(dense, backend)
-    assert np.ptp(reference[:, 0]) > 0.1  # the nodes move, and differently
+    assert np.ptp(reference[:, 0]) > 0.1 and np.ptp(reference[-1, 0]) > 1e-3  # x moves, unevenly
     delays = make_plan(experiment(sparse)).network.delays
     assert delays.max() >= 10 and len(np.unique(delays)) > 5  # the delays matter
     for network in (sparse, shuffled):
@@ -140,7 +148,9 @@ def test_yaml_keeps_the_edge_list_and_round_trips():
     back = SimulationExperiment.from_yaml(text)
     assert back.network.edges == exp.network.edges and back.network.weights is None
     assert back.render("yaml") == text
-    assert np.array_equal(back.run(backend="numpy").integration.data.values, trace(exp.network, "numpy"))
+    assert np.array_equal(
+        back.run(backend="numpy").integration.data.values, trace(exp.network, "numpy")
+    )
     hand = Network.model_validate(
         {"number_of_nodes": 3, "edges": {"sources": [2], "targets": [0], "weights": [0.5]}}
     )
@@ -150,11 +160,11 @@ def test_yaml_keeps_the_edge_list_and_round_trips():
 def test_consumers_read_either_form():
     w, lengths = connectome(n=6, density=0.5)
     sparse, dense = from_matrices(w, lengths), from_matrices(w.toarray(), lengths.toarray())
-    assert sparse.to_tvb().weights.tolist() == dense.to_tvb().weights.tolist()
-    from brainspec.network import delays_in_steps
-
-    assert np.array_equal(delays_in_steps(sparse, 0.1) * (w.toarray() != 0),
-                          delays_in_steps(dense, 0.1) * (w.toarray() != 0))  # fmt: skip
+    ours, theirs = sparse.to_tvb(), dense.to_tvb()
+    edge = w.toarray() != 0  # the edge list keeps no length where the weight is 0
+    assert np.array_equal(ours.weights, theirs.weights)
+    assert np.array_equal(ours.tract_lengths, theirs.tract_lengths * edge)
+    assert np.array_equal(delays_in_steps(sparse, 0.1), delays_in_steps(dense, 0.1) * edge)
     report = experiment(sparse).render("markdown")
     assert f"| edges | {w.nnz - 1} (an edge list) |" in report
     assert "network.conduction_speed" in sweepable_parameters(experiment(sparse))
@@ -187,7 +197,9 @@ def test_tvb_zip_as_an_edge_list(tmp_path):
     path = tmp_path / "c.zip"
     with zipfile.ZipFile(path, "w") as archive:
         archive.writestr("weights.txt", "\n".join(" ".join(map(str, r)) for r in w.toarray()))
-        archive.writestr("tract_lengths.txt", "\n".join(" ".join(map(str, r)) for r in lengths.toarray()))
+        archive.writestr(
+            "tract_lengths.txt", "\n".join(" ".join(map(str, r)) for r in lengths.toarray())
+        )
     net = from_tvb_zip(path, sparse=True)
     assert net.edges.to_data() == from_matrices(w, lengths).edges.to_data()
 

@@ -145,7 +145,7 @@ def test_interpolated_forward_equals_numpy_at_another_speed(delayed):
     """The traced delays (from the traced speed) read the history as the engine does."""
     exp, forward, values, _ = delayed
     other = _without_fits(exp)
-    other.network.conduction_speed = 2.7
+    other.network.parameters["conduction_speed"].value = 2.7
     other.dynamics.parameters["I_o"].value = values["I_o"].tolist()
     expected = other.run("numpy").observations["S"].data.values
     np.testing.assert_allclose(forward.observations(values)["S"], expected, rtol=0, atol=1e-12)
@@ -252,50 +252,46 @@ def test_wong_wang_singularity_has_a_finite_gradient():
     assert np.isfinite(grads["I_o"]) and abs(grads["I_o"] - fd) <= 1e-6 * abs(fd)
 
 
-def _linear_network(n=5) -> SimulationExperiment:
-    d = Dynamics(
-        state_variables={"x": {"equation": "-k*x + c", "coupling_variable": True,
-                               "initial_value": 0.0}},
-        parameters={"k": {"value": 0.1}}, coupling_inputs={"c": {}},
-    )  # fmt: skip
+def _resting(n=5, g=0.2, i_o=0.27) -> SimulationExperiment:
+    """A noisy delayed Wong-Wang network observed as the FC of 10 ms averages of S."""
     exp = SimulationExperiment(
-        dynamics=d, network=_network(n, 5),
-        coupling=Coupling(post_expression="a*gx", parameters={"a": {"value": 0.03}}),
+        dynamics="ReducedWongWang", network=_network(n, 5),
+        coupling=Coupling.from_db("Linear", parameters={"a": g}),
     )  # fmt: skip
+    exp.dynamics.parameters["I_o"].value = i_o
     exp.integration.step_size, exp.integration.duration = 1.0, 2000.0
-    exp.integration.transient_time = 100.0
-    exp.integration.noise = Noise(intensity=0.1, seed=11)
-    exp.observations = {"fc": Observation(kind="functional_connectivity")}
+    exp.integration.transient_time = 200.0
+    exp.integration.noise = Noise(intensity={"S": 0.02}, seed=11)
+    exp.observations = {
+        "avg": Observation(kind="temporal_average", period=10.0),
+        "fc": Observation(kind="functional_connectivity", source="avg"),
+    }
     return exp
 
 
 def test_adam_recovers_a_global_coupling_and_a_regional_parameter():
-    """Synthetic FC from G* = 0.05 and regional decays k*; Adam from G = 0.02, k = 0.1 lands
-    near both (the fit draws the noise of the synthetic run: the loss is 0 at the truth)."""
-    truth_g, truth_k = 0.05, np.array([0.1, 0.2, 0.1, 0.15, 0.1])
-    synthetic = _linear_network()
-    synthetic.coupling.parameters["a"].value = truth_g
-    synthetic.dynamics.parameters["k"].value = truth_k.tolist()
-    fc = synthetic.run("numpy").observations["fc"].data.values
-    exp = _linear_network()
-    exp.coupling.parameters["a"].value = 0.02
+    """Synthetic FC from G* = 0.3 and the regional input I_o* = 0.3; Adam from G = 0.2,
+    I_o = 0.27 lands near both (the fit draws the synthetic run's noise: its loss is 0 at the
+    truth)."""
+    fc = _resting(g=0.3, i_o=0.3).run("numpy").observations["fc"].data.values
+    exp = _resting()
     exp.optimizations["fit"] = Optimization(
         free_parameters={
-            "coupling.a": FreeParameter(value=0.02, lo=0.0, hi=0.2),
-            "k": FreeParameter(value=0.1, lo=0.02, hi=0.5, per_node=True),
+            "coupling.a": FreeParameter(value=0.2, lo=0.0, hi=2.0),
+            "I_o": FreeParameter(value=0.27, lo=0.2, hi=0.45),
         },
         targets={"fc": Target(observation="fc", data=fc, loss="rmse")},
-        method="adam", max_steps=150, learning_rate=0.05,
+        method="adam", max_steps=60, learning_rate=0.1,
     )  # fmt: skip
     fit = run_adam(exp, "fit")
-    assert fit.history["loss"][0] > 20 * fit.loss
-    assert abs(fit.best["coupling.a"] - truth_g) < 0.1 * truth_g
-    np.testing.assert_allclose(fit.best["k"], truth_k, rtol=0.1)
-    assert fit.history["value"].sizes == {"step": 150, "parameter": 6}
+    assert fit.history["loss"][0] > 100 * fit.loss
+    assert abs(fit.best["coupling.a"] - 0.3) < 0.015 and abs(fit.best["I_o"] - 0.3) < 0.003
+    assert fit.history["value"].sizes == {"step": 60, "parameter": 2}
     assert set(fit.history) >= {"loss", "best_loss", "target_loss", "gradient_norm", "wall_time"}
+    assert float(fit.history["best_loss"][-1]) == fit.loss
     best = fit.best_experiment
-    assert best.dynamics.parameters["k"].value == fit.best["k"] and not best.optimizations
-    assert best.integration.noise.seed == 11  # its run is the fit's best point
+    assert best.coupling.parameters["a"].value == fit.best["coupling.a"]
+    assert not best.optimizations and best.integration.noise.seed == 11
 
 
 def test_unsupported_observation_kind_is_refused():
@@ -304,13 +300,15 @@ def test_unsupported_observation_kind_is_refused():
     exp.observations = {"psd": Observation(kind="spectrum")}
     exp.optimizations["fit"] = Optimization(
         free_parameters={"w": FreeParameter(value=0.6, lo=0.0, hi=1.0)},
-        targets={"psd": Target(observation="psd", data=[[0.0]], loss="rmse")}, method="adam",
+        targets={"psd": Target(observation="psd", data=[[0.0, 0.0]], loss="rmse")},
+        method="adam",
     )  # fmt: skip
     with pytest.raises(SpecError, match="'psd' is of kind 'spectrum'.*gradient does not go"):
         differentiable(exp, "fit")
     exp.observations = {"fc": Observation(kind="functional_connectivity", source="meg"),
                         "meg": Observation(kind="fcd")}  # fmt: skip
-    exp.optimizations["fit"].targets = {"fc": Target(observation="fc", data=np.eye(3))}
+    fc = np.corrcoef(np.random.default_rng(0).standard_normal((3, 20)))
+    exp.optimizations["fit"].targets = {"fc": Target(observation="fc", data=fc)}
     with pytest.raises(SpecError, match="'meg' is of kind 'fcd'"):
         differentiable(exp, "fit")
 

@@ -67,20 +67,24 @@ from brainspec.backends.inline import inlined_statements
 from brainspec.lower.kernel import KernelSpec, kernel_source
 
 __all__ = [
-    "BLOCK", "DRIVERS", "ENTRY_POINTS", "STATISTICS", "Array", "Driver", "driver",
+    "BLOCK", "DRIVERS", "ENTRY_POINTS", "NETWORK_BLOCK", "STATISTICS", "Array", "Driver", "driver",
     "vector_functions",
 ]  # fmt: skip
 
 #: members per block of the block drivers (a multiple of every SIMD width)
 BLOCK = 64
+#: members per block of ``integrate_network_block`` (a vector of doubles on AVX-512)
+NETWORK_BLOCK = 8
 #: the drivers a kernel can have
-DRIVERS = ("integrate_serial", "integrate_block", "stats_block", "integrate_network")
+DRIVERS = ("integrate_serial", "integrate_block", "stats_block", "integrate_network",
+           "integrate_network_block")
 #: the entry points of :mod:`brainspec.backends.members` and the driver each runs
 ENTRY_POINTS = {
     "integrate_serial": "integrate_serial",
     "integrate": "integrate_block",
     "integrate_stats": "stats_block",
     "integrate_network": "integrate_network",
+    "integrate_network_block": "integrate_network_block",
 }
 #: the running statistics ``stats_block`` can keep (Welford's mean and M2, min, max)
 STATISTICS = ("mean", "m2", "min", "max")
@@ -375,6 +379,115 @@ def _network(kernel: KernelSpec) -> Driver:
                   "\n".join(_indent(body, 1)))  # fmt: skip
 
 
+import os
+PREFETCH = {"next": ["_nx = _row + 1 if _row + 1 < L else 0", "prefetch(H[_b, _src, _nx, 0, 0])"],
+            "ahead": ["_ea = min(_e + 16, E - 1)", "_ra = _pos - delays[_ea]", "_ra = _ra + L if _ra < 0 else _ra", "prefetch(H[_b, sources[_ea], _ra, 0, 0])"],
+            "": []}[os.environ.get("PF", "")]
+
+def _network_block(kernel: KernelSpec) -> Driver:
+    """``integrate_network_block``: blocks ``b0 .. b1 - 1`` of :data:`NETWORK_BLOCK` members
+    that share the edges' ``delays`` (and ``fractions``), members innermost: ``X``, ``P``,
+    ``C``, ``W``, ``CP``, ``SP`` padded to ``M`` members (a multiple of the block), the history
+    ``H[block, row, node, step, j]``, so an edge's delayed read of the block's members is one
+    vector load. Each member's sums run in ``integrate_network``'s order (the same numbers,
+    but for ``_vexp`` where the model calls ``exp``); ``out`` has the ``B`` members only."""
+    prog, cp = kernel.program, kernel.coupling
+    n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
+    n_w, lanes = len(kernel.noise_states), NETWORK_BLOCK
+    rows = cp.history_states if cp is not None else ()
+    terms = list(zip(cp.terms, cp.targets, strict=True)) if cp is not None else []
+    source = kernel_source(kernel)
+    m = "_m0 + _j"
+
+    def out(source_name, arguments, results, prefix):
+        return _written_out(source, source_name, arguments, results, prefix, vector=True)
+
+    def lanes_of(body: list[str], count=str(lanes)) -> list[str]:
+        return [f"for _j in range({count}):", *_indent(body, 1)] if body else []
+
+    def lane(name: str, row: int) -> str:  # a (rows, lanes) local array
+        return f"{name}[{row * lanes} + _j]" if row else f"{name}[_j]"
+
+    n_cp = len(cp.parameters) if cp is not None else 0
+    parameters = [f"CP[{i}, {m}]" for i in range(n_cp)]
+    stimuli, offset = [], 0
+    for k, stim in enumerate(kernel.stimuli):
+        arguments = ["_t", *(f"SP[{offset + i}, {m}]" for i in range(len(stim.parameters)))]
+        offset += len(stim.parameters)
+        stimuli += [*out(f"stimulus_{k}", arguments, [f"_v{k}"], f"_u{k}_"), f"{lane('_U', k)} = _v{k}"]
+    gather = ["_src = sources[_e]", "_row = _pos - delays[_e]  # (n - delay) % L",
+              "_row = _row + L if _row < 0 else _row", "_w = weights[_e]"]  # fmt: skip
+    if kernel.delays == "interpolate":
+        gather += [_INTERPOLATED_READ[0], "_f = fractions[_e]"]
+    edge, post = [], []
+    nodes = [] if cp is None or "N" in cp.parameters else ["float(N)"]
+    for number, (term, target) in enumerate(terms):
+        def delayed(q: int) -> str:
+            now = f"H[_b, _src, _row, {rows.index(q)}, _j]"
+            if kernel.delays != "interpolate":
+                return now
+            return f"(1.0 - _f) * {now} + _f * H[_b, _src, _prev, {rows.index(q)}, _j]"
+
+        values = [f"X[{q}, _node, {m}]" if side == "i" else delayed(q) for q, side in term]
+        edge += out("coupling_pre", [*values, *parameters], [f"_pre{number}"], f"_p{number}_")
+        edge.append(f"{lane('_A', number)} = {lane('_A', number)} + _w * _pre{number}")
+        post += out("coupling_post", [lane("_A", number), *parameters, *nodes],
+                    [f"_post{number}"], f"_q{number}_")  # fmt: skip
+    inputs = [f"{lane('_G', k)} = C[{k}, _node, {m}]" for k in range(n_c)]
+    inputs += [f"{lane('_G', t)} = {lane('_G', t)} + _post{i}" for i, (_, t) in enumerate(terms)]
+    inputs += [f"{lane('_G', s.target)} = {lane('_G', s.target)} + {lane('_U', k)} * SW[{k}, _node]"
+               for k, s in enumerate(kernel.stimuli)]  # fmt: skip
+    arguments = [f"X[{q}, _node, {m}]" for q in range(n)] + [f"P[{q}, _node, {m}]" for q in range(n_p)]
+    arguments += [lane("_G", k) for k in range(n_c)] + ["_t", "dt"]
+    arguments += [f"W[_i, {q}, _node, {m}]" for q in range(n_w)]
+    step = out("step", arguments, [f"_r{q}" for q in range(n)], "_s")
+    step += [f"X[{q}, _node, {m}] = float(_r{q})" for q in range(n)]
+    node = [
+        *lanes_of([f"{lane('_A', t)} = 0.0" for t in range(len(terms))]),
+        *(["for _e in range(indptr[_node], indptr[_node + 1]):", *_indent([*gather, *PREFETCH, *lanes_of(edge)], 1)]
+          if terms else []),
+        *lanes_of([*post, *inputs, *step]),
+        "if _k >= 0:",
+        *_indent(lanes_of([f"out[_k, {q}, _node, {m}] = X[{q}, _node, {m}]" for q in range(n)],
+                          "_nj"), 1),
+    ]  # fmt: skip
+    fill = [f"H[_b, _node, _pos, {r}, _j] = X[{q}, _node, {m}]" for r, q in enumerate(rows)]
+    body = [
+        *(f"{name} = empty({size * lanes})"
+          for name, size in (("_A", len(terms)), ("_G", n_c), ("_U", len(kernel.stimuli))) if size),
+        "for _b in range(b0, b1):",
+        f"    _m0 = _b * {lanes}",
+        f"    _nj = min({lanes}, B - _m0)",
+        "    for _i in range(count):",
+        "        _n = start + _i",
+        "        _t = _n * dt",
+        "        _pos = _n % L",
+        "        _k = _n - n_transient",
+        *_indent(["for _node in range(N):", *_indent(lanes_of(fill), 1)] if fill else [], 2),
+        *_indent(lanes_of(stimuli), 2),
+        *_indent(["for _node in range(N):", *_indent(node, 1)], 2),
+    ]  # fmt: skip
+    arrays = (
+        Array("X", "f64", (n, "N", "M")),
+        Array("P", "f64", (n_p, "N", "M")),
+        Array("C", "f64", (n_c, "N", "M")),
+        Array("W", "f64", ("count", n_w, "N", "M")),
+        Array("H", "f64", ("K", "N", "L", max(len(rows), 1), lanes)),
+        Array("out", "f64", ("count", n, "N", "B")),
+        Array("sources", "i64", ("E",)),
+        Array("weights", "f64", ("E",)),
+        Array("delays", "i64", ("E",)),
+        *([Array("fractions", "f64", ("E",))] if kernel.delays == "interpolate" else []),
+        Array("indptr", "i64", ("N",)),
+        Array("CP", "f64", (n_cp, "M")),
+        Array("SP", "f64", (offset, "M")),
+        Array("SW", "f64", (len(kernel.stimuli), "N")),
+    )
+    sizes = (("N", "X", 1), ("M", "X", 2), ("L", "H", 2), ("B", "out", 3), ("E", "sources", 0))
+    return Driver("integrate_network_block", arrays, (*_CHUNK, *_SHARE), sizes,
+                  "\n".join(_indent(body, 1)))  # fmt: skip
+
+
 _DRIVERS: dict[tuple, Driver] = {}
 #: how many drivers are kept (oldest dropped first)
 MAX_DRIVERS = 64
@@ -388,6 +501,8 @@ def driver(kernel: KernelSpec, name: str, statistics=STATISTICS) -> Driver:
     if key not in _DRIVERS:
         if name == "integrate_network":
             spec = _network(kernel)
+        elif name == "integrate_network_block":
+            spec = _network_block(kernel)
         elif name in ("integrate_serial", "integrate_block", "stats_block"):
             spec = _members(kernel, name, 1 if name == "integrate_serial" else BLOCK, kept)
         else:

@@ -40,7 +40,7 @@ import threading
 
 import numpy as np
 
-from brainspec.backends.loops import BLOCK, ENTRY_POINTS, STATISTICS
+from brainspec.backends.loops import BLOCK, ENTRY_POINTS, NETWORK_BLOCK, STATISTICS
 from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = [
@@ -120,11 +120,12 @@ def entry_point(name: str, driver, threads=worker_threads):
     last), on at most ``threads()`` threads (asked at each call)."""
     if name not in ENTRY_POINTS:
         raise KeyError(f"{name!r}; the entry points are {list(ENTRY_POINTS)}")
-    if name == "integrate_network":
+    if name in ("integrate_network", "integrate_network_block"):
+        block = 1 if name == "integrate_network" else NETWORK_BLOCK
 
         def network(X, P, C, W, H, dt, start, count, n_transient, out, *edges):
-            run_blocks(driver, X.shape[2], X, P, C, W, H, out, *edges, dt, start, count,
-                       n_transient, block=1, threads=threads())  # fmt: skip
+            run_blocks(driver, out.shape[3], X, P, C, W, H, out, *edges, dt, start, count,
+                       n_transient, block=block, threads=threads())  # fmt: skip
 
         return network
     if name == "integrate_serial":
@@ -153,7 +154,7 @@ def simulate(plan: RunPlan, compile_kernel, serial_below: int) -> np.ndarray:
     :func:`simulate_network` for networks, else :func:`simulate_members`."""
     functions = compile_kernel(plan.kernel)
     if plan.network is not None:
-        return simulate_network(plan, functions["integrate_network"])
+        return simulate_network(plan, functions)
     return simulate_members(plan, functions, serial_below)
 
 
@@ -245,9 +246,87 @@ def _fractions(plan: RunPlan) -> tuple[np.ndarray, ...]:
     return () if fractions is None else (np.ascontiguousarray(fractions, dtype=np.float64),)
 
 
-def simulate_network(plan: RunPlan, integrate_network) -> np.ndarray:
-    """Integrate a coupled network (or stimulated nodes) with the driver ``integrate_network``;
-    the trace ``(n_records, n_states, n_nodes, n_batch)``."""
+def _shared_column(values: np.ndarray | None) -> np.ndarray | None:
+    """The column every member shares of ``values`` ``(n_edges, n_batch)``, as a C-contiguous
+    ``(n_edges,)`` array; None when members differ (a sweep of the conduction speed)."""
+    if values is None or not (values == values[:, :1]).all():
+        return None
+    return np.ascontiguousarray(values[:, 0])
+
+
+def _aligned(shape: tuple[int, ...], to: int = 128) -> np.ndarray:
+    """An empty C-contiguous float64 array whose data start on a ``to``-byte boundary (a block
+    of members' 64 bytes is then one cache line, and a history step's rows a pair of lines)."""
+    size = int(np.prod(shape))
+    raw = np.empty(size + to // 8)
+    skip = (-raw.ctypes.data % to) // 8
+    return raw[skip : skip + size].reshape(shape)
+
+
+def _padded(values: np.ndarray, members: int) -> np.ndarray:
+    """``values`` (members last) as an aligned float64 copy with ``members`` members, the last
+    one repeated."""
+    out = _aligned((*np.shape(values)[:-1], members))
+    given = np.shape(values)[-1]
+    out[..., :given] = values
+    out[..., given:] = np.asarray(values)[..., -1:]
+    return out
+
+
+def simulate_network(plan: RunPlan, functions: dict) -> np.ndarray:
+    """Integrate a coupled network (or stimulated nodes) with a backend's drivers
+    ``functions``; the trace ``(n_records, n_states, n_nodes, n_batch)``.
+
+    Members that share their delays run ``integrate_network_block``, :data:`NETWORK_BLOCK`
+    at a time (padded with copies of the last member), members innermost; a single member, or
+    members with delays of their own, ``integrate_network``, one at a time. The two give the
+    same numbers (bit for bit where the model, coupling and stimuli call no ``exp``).
+    """
+    net = plan.network
+    batch = plan.batch_shape[1]
+    fractions = _fractions(plan)
+    shared = [_shared_column(a) for a in (net.delays, *fractions)]
+    if batch == 1 or any(a is None for a in shared):
+        return _network_members(plan, functions["integrate_network"])
+    rows = plan.kernel.coupling.history_states if plan.kernel.coupling is not None else ()
+    lanes = NETWORK_BLOCK
+    members = -(-batch // lanes) * lanes
+    ring = plan.history  # (horizon, rows, N, B); else the initial state, at every step
+    if ring is None:
+        ring = np.broadcast_to(plan.x0[list(rows)], (net.horizon, len(rows), *plan.x0.shape[1:]))
+    ring = _padded(ring, members).reshape(*ring.shape[:3], -1, lanes)
+    H = _aligned((members // lanes, net.n_nodes, net.horizon, max(len(rows), 1), lanes))
+    if rows:
+        H[...] = np.transpose(ring, (3, 2, 0, 1, 4))
+    SP = np.concatenate([*net.stimulus_params, np.zeros((0, batch))])
+    f64 = np.float64
+    edges = (
+        np.ascontiguousarray(net.sources, dtype=np.int64),
+        np.ascontiguousarray(net.weights, dtype=f64),
+        *shared,
+        np.ascontiguousarray(net.indptr, dtype=np.int64),
+        _padded(net.coupling_params, members),
+        _padded(SP, members),
+        np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes),
+    )
+    X = _padded(plan.x0, members)
+    P, C = _padded(plan.params, members), _padded(plan.inputs, members)
+    integrate = functions["integrate_network_block"]
+    recorder = Recorder(plan)
+    rng = plan.rng() if plan.sigma is not None else None
+    W = np.zeros((0, 0, net.n_nodes, members))
+    dt = float(plan.dt)
+    for start, count in time_chunks(plan):
+        skip, out = recorder.rows(start, count)
+        if rng is not None:
+            W = _padded(noise_increments(rng, count, plan.sigma, dt), members)
+        integrate(X, P, C, W, H, dt, int(start), int(count), int(start + skip), out, *edges)
+        recorder.done(start, skip, out)
+    return recorder.trace
+
+
+def _network_members(plan: RunPlan, integrate_network) -> np.ndarray:
+    """:func:`simulate_network` one member at a time, with the driver ``integrate_network``."""
     net = plan.network
     f64 = np.float64
     X = np.ascontiguousarray(plan.x0, dtype=f64).copy()

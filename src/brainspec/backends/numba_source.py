@@ -4,7 +4,7 @@
 module that :mod:`brainspec.backends.numba` imports: the kernel functions of
 :mod:`brainspec.lower.kernel`, each jitted, and the drivers of
 :mod:`brainspec.backends.loops` (``_integrate_serial``, ``_integrate_block``, ``_stats_block``,
-or for networks ``_integrate_network``), printed as they are described: their body is already
+or for networks ``_integrate_network`` and ``_integrate_network_block``), printed as they are described: their body is already
 Python, so printing adds the decorator and reads the sizes from the arrays' shapes. Its names
 come from :mod:`brainspec.backends.numba`, which this module does not import.
 
@@ -111,6 +111,6 @@ def render_source(kernel: KernelSpec, statistics=STATISTICS) -> str:
         r"^(?P<head>def \w+\((?P<args>[^)]*)\):)(?P<body>(?:\n(?!def ).*)*)",
         lambda m: _vector_decorator(m) + m["body"], vector_functions(kernel), flags=re.MULTILINE,
     )  # fmt: skip
-    drivers = ("integrate_network",) if network else DRIVERS[:3]
+    drivers = DRIVERS[3:] if network else DRIVERS[:3]
     printed = [line for name in drivers for line in _printed(driver(kernel, name, statistics))]
     return "\n".join([*header, body, vector, *printed]).rstrip() + "\n"

@@ -15,9 +15,12 @@ experiment's single run and each exploration (a job each) and says, for each and
 - ``seconds``: from two short calibration runs (a few hundred steps, then twice as many) of
   one chunk of members on the backend the run would pick (``"auto"`` decided as ``run()``
   decides it), fitted as a fixed cost per chunk plus a cost per step and scaled by the job's
-  steps and chunks (the cost per step grows with members x nodes within the chunk). The time
-  to compile the kernel is ``compile_seconds``, apart: a run after the estimate does not pay it
-  again.
+  steps and chunks (the cost per step grows with members x nodes within the chunk). What the
+  first calibration call takes beyond the others (compiling the kernel, a backend's first-use
+  initialisation) is ``compile_seconds``, apart: a run after the estimate does not pay it again.
+
+Continuations and optimisations are not estimated; a sweep of the step size counts its
+members' mean number of steps.
 
 Examples
 --------
@@ -252,7 +255,9 @@ def _exploration_job(experiment, name: str, backend: str) -> JobEstimate:
     one = plan_of(experiment, batch=1)
     one.recorded = recorded_states(experiment.dynamics, one.kernel.program.states)
     shape = kept_shape(exploration, one)
-    size = min(_chunk_size(exploration, experiment, DEFAULT_MEMORY_BUDGET), members.size)
+    traces = exploration.keeps_trace  # written into the result's buffer (a local sweep)
+    size = _chunk_size(exploration, experiment, DEFAULT_MEMORY_BUDGET, in_buffer=traces)
+    size = min(size, members.size)
     chunks = -(-members.size // size)
     chosen = _one_backend(experiment, one, members.size, backend)
     index = np.arange(size)
@@ -263,7 +268,6 @@ def _exploration_job(experiment, name: str, backend: str) -> JobEstimate:
         batch=size,
     )
     chunk.recorded = one.recorded
-    traces = exploration.keeps_trace
     kept = array_bytes((members.size, *shape), 8 if traces else 16)  # as check_kept counts
     if traces:
         kept += shape[0] * 8  # the kept rows' times

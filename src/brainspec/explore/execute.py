@@ -158,10 +158,13 @@ def _run_batch(
     from brainspec.backends.registry import get_backend
     from brainspec.engine.run import plan_of, recorded_states
 
+    values = members.parameter_values(index)
+    for tuner in exploration.tuners:  # e.g. FIC: each member's weights at its parameters
+        values |= tuner.tune(experiment, values, backend=backend)
     plan = plan_of(
         experiment,
         initial_states=members.initial_states(experiment.dynamics, index),
-        parameter_values=members.parameter_values(index),
+        parameter_values=values,
         batch=len(index),
     )
     plan.member_seeds = np.asarray(index)
@@ -235,10 +238,11 @@ def _run_chunk_task(experiment_yaml: str, name: str, start: int, stop: int, back
     return run_chunk(experiment, name, start, stop, backend, seed)
 
 
-def _chunk_size(exploration, experiment, memory_budget: int) -> int:
+def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = False) -> int:
     """Members per chunk: as many as fit ``memory_budget`` bytes (and never more than the
     memory budget of :mod:`brainspec.budget`) of what a member holds while its chunk runs: its
-    kept rows (a few running statistics for reductions), its whole trace where that is held
+    kept rows (a few running statistics for reductions; none ``in_buffer``, where a local sweep
+    writes its kept traces into the result's buffer), its whole trace where that is held
     (``dominant_frequency``, adaptive solvers, raw observations) and, in a network with delays,
     its delay history and delays."""
     if exploration.chunk_size is not None:
@@ -258,12 +262,12 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
     rows = steps if whole else 0
     if not exploration.keeps_trace:
         rows += len(exploration.reductions) + 8  # running statistics
-    else:
+    elif not in_buffer:
         rows += -(-steps // exploration.subsample)
     n_nodes = net.number_of_nodes
     numbers = rows * len(per_mode(d.state_variables, d.number_of_modes)) * n_nodes
     lengths = edges(net).lengths
-    if experiment.coupling is not None and net.lengths is not None and lengths.size:
+    if experiment.coupling is not None and net.has_lengths and lengths.size:
         swept = [a.values() for a in exploration.axes if a.target == "network.conduction_speed"]
         speed = min(min(v) for v in swept) if swept else net.conduction_speed  # the most delay
         if speed > 0:
@@ -271,7 +275,7 @@ def _chunk_size(exploration, experiment, memory_budget: int) -> int:
             numbers += history_numbers(
                 lengths, speed, dt, n_history, n_nodes, interpolate=net.delays == "interpolate"
             )[1]
-    return int(max(1, min(memory_budget, memory_limit()) // (numbers * 8)))
+    return int(max(1, min(memory_budget, memory_limit()) // (max(numbers, 1) * 8)))
 
 
 def _busy_workers(client, n_members: int) -> int:
@@ -331,7 +335,9 @@ def run_exploration(
         traces = exploration.keeps_trace
         check_kept(exploration, shape, members.size, copies=1 if traces else 2)
         buffer = np.empty((*shape, members.size)) if traces else None
-    size = _chunk_size(exploration, experiment, memory_budget)
+    size = _chunk_size(
+        exploration, experiment, memory_budget, buffer is not None and client is None
+    )
     if client is not None and store is None and exploration.chunk_size is None:
         size = min(size, _busy_workers(client, members.size))
     backend = _one_backend(experiment, plan, members.size, backend)

@@ -116,14 +116,17 @@ def edge_columns(
     n = w.shape[0]
     if n == 0:
         raise SpecError(f"{at}weights is empty (0 x 0); a network needs at least one node")
-    if zero_diagonal:
-        w.setdiag(0.0)
     w.eliminate_zeros()
     targets = np.repeat(np.arange(n, dtype=np.int64), np.diff(w.indptr))
-    sources = w.indices.astype(np.int64)
-    columns = {"sources": sources.tolist(), "targets": targets.tolist(), "weights": w.data.tolist()}
+    sources, values = w.indices.astype(np.int64), w.data
+    if zero_diagonal:
+        keep = targets != sources
+        targets, sources, values = targets[keep], sources[keep], values[keep]
+    columns = {"sources": sources.tolist(), "targets": targets.tolist(), "weights": values.tolist()}
     if lengths is not None:
-        columns["lengths"] = _lengths_at(lengths, targets, sources, n, where.get("lengths")).tolist()
+        columns["lengths"] = _lengths_at(
+            lengths, targets, sources, n, where.get("lengths")
+        ).tolist()
     return n, columns
 
 

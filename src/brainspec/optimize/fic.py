@@ -223,9 +223,7 @@ def _measure(tuning, values, weights, x0, backend, spec):
     from brainspec.engine.run import make_plan
 
     members = weights.shape[0]
-    plan = make_plan(
-        tuning, parameter_values={**values, spec.parameter: weights}, batch=members
-    )
+    plan = make_plan(tuning, parameter_values={**values, spec.parameter: weights}, batch=members)
     column = plan.kernel.program.states.index(INTEGRAL)
     if x0 is not None:
         plan.x0 = x0.copy()

@@ -35,7 +35,7 @@ import numpy as np
 import xarray as xr
 
 from brainspec.errors import SpecError
-from brainspec.optimize.fit import _optimization, loss, target_data, with_values
+from brainspec.optimize.fit import _optimization, loss, set_values, target_data, with_values
 from brainspec.optimize.search import MultiStartCMA, SearchSpace, TPESearch
 
 __all__ = ["GENERATION", "search"]
@@ -46,8 +46,9 @@ log = logging.getLogger(__name__)
 GENERATION = "_generation"
 
 
-def _generation(experiment, space: SearchSpace, z: np.ndarray, replicates: int):
-    """``experiment`` with one exploration whose members are the rows of ``z``."""
+def _generation(experiment, space: SearchSpace, z: np.ndarray, replicates: int, tuners):
+    """``experiment`` with one exploration whose members are the rows of ``z`` (tuned by
+    ``tuners`` before they run)."""
     from brainspec.schema.exploration import Exploration, ExplorationAxis
 
     trial = with_values(experiment, {})
@@ -56,7 +57,7 @@ def _generation(experiment, space: SearchSpace, z: np.ndarray, replicates: int):
         for name, values in space.values(z).items()
     ]
     trial.explorations[GENERATION] = Exploration(
-        space=axes, mode="zip", keep=[], replicates=replicates
+        space=axes, mode="zip", keep=[], replicates=replicates, tuners=tuners
     )
     return trial
 
@@ -133,7 +134,8 @@ def search(
     for step in range(optimization.max_steps):
         z = searcher.ask()
         swept = run_exploration(
-            _generation(experiment, space, z, optimization.replicates), GENERATION,
+            _generation(experiment, space, z, optimization.replicates, optimization.tuners),
+            GENERATION,
             backend=backend, client=client, progress=progress, seed=seed,
         )  # fmt: skip
         per_target = _member_losses(swept, targets, data, len(z))
@@ -160,6 +162,11 @@ def search(
     best_values = space.best(searcher.best_x)
     history = _history(name, optimization, space, targets, rows)
     best_experiment = with_values(experiment, best_values)
+    for tuner in optimization.tuners:  # the best values' tuned weights, as its member had
+        from brainspec.optimize.fic import fic_values
+
+        tuned = fic_values(best_experiment, None, tuner, backend=backend)
+        set_values(best_experiment, {name: values[0] for name, values in tuned.items()})
     same_noise(best_experiment, seed)
     return OptimizationResult(
         name=name, best=best_values, loss=float(searcher.best_f), history=history, targets=data,

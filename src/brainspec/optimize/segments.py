@@ -6,9 +6,11 @@ emission (a monitor's states; a BOLD's hemodynamic step, whose state is held at 
 state of its drive until the first recorded step, where it starts as the numpy pipeline starts
 it). The steps are cut into chunks of equal length, a multiple of the block (the least common
 multiple of the observers' periods) starting at step 0, so every chunk takes its samples at
-the same rows: one chunk function, ``jax.checkpoint``-ed, scanned over the chunks. A gradient
-then stores only the carry (state, delay history, hemodynamics) at each chunk's start and each
-chunk's samples, and recomputes one chunk at a time. The last chunk runs past the end (with
+the same rows: one chunk function, scanned over the chunks, itself a scan over sub-chunks of
+about the square root of its length; both levels are ``jax.checkpoint``-ed. A gradient then
+stores only the carry (state, delay history, hemodynamics) at each chunk's start, and while it
+goes back through one chunk, the carry at each of its sub-chunks' starts and one sub-chunk's
+steps. The last chunk runs past the end (with
 no noise); the samples of the transient, of windows it cuts and past the end are dropped.
 
 Examples
@@ -21,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["chunking", "run_segments"]
+__all__ = ["chunking", "divisor_near", "run_segments"]
 
 
 def chunking(n_steps: int, chunk: int, block: int) -> tuple[int, int]:
@@ -29,6 +31,16 @@ def chunking(n_steps: int, chunk: int, block: int) -> tuple[int, int]:
     (at least one block), enough chunks to cover ``n_steps``."""
     size = max(block, round(chunk / block) * block)
     return size, -(-n_steps // size)
+
+
+def divisor_near(n: int, target: float) -> int:
+    """The divisor of ``n`` nearest ``target``.
+
+    >>> divisor_near(720, 26.8), divisor_near(13, 3.6)
+    (24, 1)
+    """
+    divisors = [d for d in range(1, n + 1) if n % d == 0]
+    return min(divisors, key=lambda d: (abs(d - target), d))
 
 
 def run_segments(forward, theta, W):
@@ -72,10 +84,20 @@ def run_segments(forward, theta, W):
         return (X, H, tuple(new)), tuple(out)
 
     local = [o.select(np.arange(size)) for o in obs]
+    sub = divisor_near(size, np.sqrt(size))
+
+    def steps(carry, xs):
+        n0, Wc = xs
+        return jax.lax.scan(body, carry, (n0 + jnp.arange(sub), Wc))
+
+    if forward.checkpoint:
+        steps = jax.checkpoint(steps)
 
     def chunk(carry, xs):
         n0, Wc = xs
-        carry, out = jax.lax.scan(body, carry, (n0 + jnp.arange(size), Wc))
+        parts = (n0 + sub * jnp.arange(size // sub), Wc.reshape(size // sub, sub, *Wc.shape[1:]))
+        carry, out = jax.lax.scan(steps, carry, parts)
+        out = [e.reshape(size, *e.shape[2:]) for e in out]
         return carry, tuple(o.reduce(r, e) for o, (r, _), e in zip(obs, local, out, strict=True))
 
     if forward.checkpoint:
@@ -91,9 +113,9 @@ def run_segments(forward, theta, W):
     carry = (X0, H0, tuple(o.rest(shape) for o in obs))
     _, outs = jax.lax.scan(chunk, carry, (size * jnp.arange(count), Wall))
     result = {}
-    for o, (_, ends), e in zip(obs, local, outs, strict=True):
+    for key, o, (_, ends), e in zip(forward.observers, obs, local, outs, strict=True):
         ends = (ends[None, :] + size * np.arange(count)[:, None]).ravel()
         kept = np.flatnonzero(o.recorded(ends, first, plan.n_steps))
         values = e.reshape(-1, *e.shape[2:])[kept]
-        result[o.name] = o.finish(values, o.stamps(ends[kept], dt))
+        result[key] = o.finish(values, o.stamps(ends[kept], dt))
     return result

@@ -15,6 +15,7 @@ from pydantic import Field, field_validator, model_validator
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.schema.base import SpecModel
 from brainspec.schema.dynamics import Range
+from brainspec.schema.optimization import FIC
 
 __all__ = ["REDUCTIONS", "Exploration", "ExplorationAxis"]
 
@@ -126,6 +127,10 @@ class Exploration(SpecModel):
     member of that replicate with common noise (their own ``(seed, member)`` streams with
     independent noise).
 
+    ``tuners`` (:class:`~brainspec.schema.FIC`) run before the members do, each member tuned
+    at its own values (feedback inhibition control's weights depend on the global coupling),
+    all members of a chunk in one batched tuning run per iteration.
+
     Examples
     --------
     >>> e = Exploration(name="mass_sweep",
@@ -147,6 +152,7 @@ class Exploration(SpecModel):
     chunk_size: Annotated[int, Field(ge=1)] | None = None
     noise: Literal["common", "independent"] = "common"
     replicates: Annotated[int, Field(ge=1)] = 1
+    tuners: list[FIC] = Field(default_factory=list)
 
     @field_validator("keep")
     @classmethod

@@ -23,7 +23,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, field_validator, model_validator
 
 from brainspec.errors import SpecError
-from brainspec.schema.base import SpecModel
+from brainspec.schema.base import SpecModel, behaviour
 
 __all__ = ["FIC", "LOSSES", "FreeParameter", "Optimization", "Target"]
 
@@ -228,6 +228,11 @@ class FIC(SpecModel):
                 hint="make duration longer than transient",
             )
         return self
+
+    def tune(self, experiment, parameter_values=None, *, backend: str = "auto") -> dict:
+        """The tuned weights of every member, ``{parameter: (members, nodes)}``
+        (:func:`brainspec.optimize.fic.fic_values`)."""
+        return behaviour("FIC.tune")(self, experiment, parameter_values, backend=backend)
 
 
 class Optimization(SpecModel):
