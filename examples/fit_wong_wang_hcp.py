@@ -16,6 +16,12 @@ group's empirical FC (Pearson's r of the upper triangles). The steps:
    grow with G, so a fit that holds them lets the rates drift away from 3 Hz as G moves; FIC
    at the held fit's G shows what that fit was worth.
 
+What it printed here (180 s of BOLD per run, seeds as below): r = 0.08 as it comes (G = 0.2,
+rates 4 to 29 Hz), 0.30 for the fit with the weights held (G = 0.28, rates up to 13 Hz; 0.16
+once FIC re-tunes them there), 0.56 for the fit with FIC (G = 0.43; 0.64 with another noise
+seed; under noise the mean rates are 3.5 to 12 Hz, above the noise-free 3 Hz). About 5 CPU
+minutes.
+
     python examples/fit_wong_wang_hcp.py --out wong-wang-output [--quick]
 
 The HCP-derived matrices fall under the HCP's Open Access Data Use Terms (printed below).
@@ -104,8 +110,10 @@ def main(out: Path, quick: bool = False) -> dict[str, float]:
     # 3 minutes of BOLD (250 TRs, of which the first 20 s are the hemodynamics' warm-up);
     # --quick: 10 s after a 2 s warm-up, enough to exercise every step, not for a meaningful FC
     duration, warmup = (12_000.0, 2_000.0) if quick else (180_000.0, 20_000.0)
-    tuning = FIC(duration=1200.0, transient=600.0, tolerance=0.01, max_iterations=5 if quick
-                 else 50)  # fmt: skip
+    # FIC: noise-free runs of 2.4 s, the first 1.2 s discarded (near G = 0.45 the target state
+    # relaxes in about a second); at most 30 iterations (beyond G = 0.5 none suffice)
+    tuning = FIC(duration=2400.0, transient=1200.0, tolerance=0.02, max_iterations=5 if quick
+                 else 30)  # fmt: skip
     steps, population = (1, 2) if quick else (6, 4)
     print(f"simulated time per run: {duration / 1000:g} s at dt 1 ms "
           f"({int((duration - warmup) / TR)} BOLD samples after the warm-up); CMA-ES: {steps} "
@@ -147,6 +155,9 @@ def main(out: Path, quick: bool = False) -> dict[str, float]:
     J_fit = np.asarray(after.experiment.dynamics.parameters["J_i"].value)
     r_after = describe(f"   fitted G = {G_fit:.3f} with FIC (mean J_i {J_fit.mean():.3f})", after,
                        empirical)  # fmt: skip
+    other = after.experiment.model_copy(deep=True)  # the fit saw one noise realisation
+    other.integration.noise.seed = 2
+    describe("   the same with other noise (seed 2)", other.run(), empirical)
     fig = fit.plot()
     fig.savefig(out / "fit_wong_wang_hcp_fit.png", dpi=110)
     plt.close(fig)
@@ -157,7 +168,7 @@ def main(out: Path, quick: bool = False) -> dict[str, float]:
           "fits about 0.5)")  # fmt: skip
 
     fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.8), layout="constrained")
-    plot_matrix(empirical, axes[0], title="empirical FC (HCP group)")
+    plot_matrix(data.fc, axes[0], title="empirical FC (HCP group)")
     plot_matrix(before.observations["fc"].data, axes[1],
                 title=f"before: G = {G_START}, J_i = 1 (r = {r_before:.2f})")  # fmt: skip
     plot_matrix(after.observations["fc"].data, axes[2],

@@ -136,7 +136,7 @@ def test_unknown_drivers_and_statements_are_refused():
     with pytest.raises(ValueError, match="the drivers are"):
         driver(_jansen_rit(1).kernel, "integrate_everything")
     assert set(DRIVERS) == {"integrate_serial", "integrate_block", "stats_block",
-                            "integrate_network"}  # fmt: skip
+                            "integrate_network", "integrate_network_block"}  # fmt: skip
     odd = Driver("odd", (), (), (), "    while True:\n        pass")
     with pytest.raises(SpecError, match="cannot compile 'while True"):
         _llvm(odd)

@@ -10,12 +10,12 @@ import pytest
 pytest.importorskip("jax")
 pytest.importorskip("optax")
 
-from brainspec import Dynamics, SimulationExperiment  # noqa: E402
-from brainspec.errors import SpecError  # noqa: E402
-from brainspec.optimize.differentiable import differentiable  # noqa: E402
-from brainspec.optimize.fit import loss  # noqa: E402
-from brainspec.optimize.gradient import run_adam, search_slope, value_and_grad  # noqa: E402
-from brainspec.schema import (  # noqa: E402
+from brainspec import Dynamics, SimulationExperiment
+from brainspec.errors import SpecError
+from brainspec.optimize.differentiable import differentiable
+from brainspec.optimize.fit import loss
+from brainspec.optimize.gradient import run_adam, search_slope, value_and_grad
+from brainspec.schema import (
     Coupling,
     FreeParameter,
     Network,
@@ -338,3 +338,41 @@ def test_per_node_coupling_parameter_is_refused():
     )  # fmt: skip
     with pytest.raises(SpecError, match="only model parameters have a value per node"):
         differentiable(exp, "fit")
+
+
+def test_rate_is_its_closed_form_with_its_derivative():
+    import jax
+
+    from brainspec.backends.jax import x64
+    from brainspec.optimize.removable import rate
+
+    with x64():
+        for u in (-250.0, -30.0, -1.0, -1e-3, -5e-5, 3e-5, 1e-3, 2.0, 40.0, 800.0):
+            e, m = np.exp(-u), -np.expm1(-u)  # m = 1 - exp(-u), without cancellation
+            value = u / m
+            slope = (m - u * e) / m**2
+            assert abs(float(rate(u)) - value) <= 1e-14 * abs(value)
+            assert abs(float(jax.grad(rate)(u)) - slope) <= 1e-7 * abs(slope) + 1e-12
+        assert float(rate(0.0)) == 1.0 and float(jax.grad(rate)(0.0)) == 0.5
+
+
+def test_experiment_run_fits_with_adam_from_several_starts():
+    """experiment.run() runs an Adam optimisation (fit.run_optimization -> run_adam); with two
+    starts the history has a start dimension and the best of both is the result."""
+    exp = _decay(max_steps=40, learning_rate=0.3, starts=2, seed=0)
+    exp.optimizations["k"].targets["x"].data = (0.5 * _decay_rows(3.0)).tolist()
+    result = exp.run("numpy")
+    fit = result.optimizations["k"]
+    assert fit.history["loss"].dims == ("step", "start")
+    assert abs(fit.best["k"] - 1.5) < 0.05  # the data are half the rows of k = 3
+    assert fit.loss == float(fit.history["best_loss"].min())
+    assert fit.best_result.observations["x"].data.shape == (20, 1)
+
+
+def _decay_rows(k: float) -> np.ndarray:
+    """The raw rows of _decay() at ``k`` (Heun: x <- x + dt (k - x) (1 - dt/2))."""
+    x, rows = 0.0, []
+    for _ in range(20):
+        x = x + 0.1 * (k - x) * (1 - 0.05)
+        rows.append([x])
+    return np.array(rows)

@@ -10,7 +10,9 @@ and stimuli. ``auto`` picks it (see :mod:`brainspec.backends.registry`).
 - Members of a batch run in blocks of :data:`BLOCK`, members innermost, vectorised, on a thread
   pool (:func:`~brainspec.backends.members.run_blocks`, ``$BRAINSPEC_NUM_THREADS`` threads,
   default every CPU the process may use); fewer than :data:`SERIAL_BELOW` members run one at a
-  time. A network runs member by member (members on the pool), every node at every step. The
+  time. A network runs every node at every step, members that share their delays in blocks
+  of :data:`~brainspec.backends.loops.NETWORK_BLOCK` (members innermost, vectorised; the
+  blocks on the pool), otherwise member by member (members on the pool). The
   host loop, noise and recording are :mod:`brainspec.backends.members`', shared with numba, so a seed gives the numpy backend's numbers.
 - Compiled drivers are kept in memory by ``kernel.key`` and the statistics kept, and their
   machine code on disk (``<root>/llvm/<hash>.o``, see :mod:`brainspec.backends.diskcache`),

@@ -216,9 +216,6 @@ class _Translator(_Expressions):
         b = self.b
         if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
             return  # a docstring
-        if (isinstance(node, ast.Expr) and isinstance(node.value, ast.Call)
-                and getattr(node.value.func, "id", None) == "prefetch"):  # fmt: skip
-            return self.prefetch(node.value.args[0])
         if isinstance(node, ast.AugAssign):
             value = ast.BinOp(ast.Name(node.target.id, ast.Load())
                               if isinstance(node.target, ast.Name) else node.target,
@@ -263,16 +260,6 @@ class _Translator(_Expressions):
                     self.statements(node.body)
         else:
             raise self.refused(node)
-
-    def prefetch(self, node: ast.Subscript) -> None:
-        """``prefetch(array[...])``: the element's cache line fetched for reading, to every
-        level (``llvm.prefetch``: a hint, never a fault, whatever the address)."""
-        address = self.element(node)
-        i32 = ir.IntType(32)
-        name = f"llvm.prefetch.p0"
-        fn = self.module.globals.get(name) or ir.Function(
-            self.module, ir.FunctionType(ir.VoidType(), [address.type, i32, i32, i32]), name)
-        self.b.call(fn, [address, ir.Constant(i32, 0), ir.Constant(i32, 3), ir.Constant(i32, 1)])
 
     def assign(self, name: str, value) -> None:
         """``name = value``: an SSA value, or a store to the name's slot when it is assigned

@@ -22,7 +22,13 @@ blocks, members or batch members, so the host can split them over threads):
   members is one straight-line loop calling the branch-free ``_vexp``, so LLVM vectorises it.
   The last block is padded with copies of its last member (never written out);
 - ``integrate_network``: batch members, every node stepped at every step, the coupling from
-  the history ring buffer (computed once per step and held over its stages), stimuli added.
+  the history ring buffer (computed once per step and held over its stages), stimuli added;
+- ``integrate_network_block``: the same for blocks of :data:`NETWORK_BLOCK` members that
+  share the edges' delays (every sweep but one of the conduction speed), members innermost:
+  the history ``H[block, node, step, row, j]`` holds a step's rows of the block's members side
+  by side, so an edge's delayed read of them all is one vector load, and each member's sum
+  over the edges is a scalar of its own (written out per member, in the member driver's
+  order: the same numbers, bit for bit but for ``_vexp`` where the model calls ``exp``).
 
 The arrays and the host side of these drivers are :mod:`brainspec.backends.members`'.
 
@@ -77,7 +83,7 @@ BLOCK = 64
 NETWORK_BLOCK = 8
 #: the drivers a kernel can have
 DRIVERS = ("integrate_serial", "integrate_block", "stats_block", "integrate_network",
-           "integrate_network_block")
+           "integrate_network_block")  # fmt: skip
 #: the entry points of :mod:`brainspec.backends.members` and the driver each runs
 ENTRY_POINTS = {
     "integrate_serial": "integrate_serial",
@@ -379,18 +385,15 @@ def _network(kernel: KernelSpec) -> Driver:
                   "\n".join(_indent(body, 1)))  # fmt: skip
 
 
-import os
-PREFETCH = {"next": ["_nx = _row + 1 if _row + 1 < L else 0", "prefetch(H[_b, _src, _nx, 0, 0])"],
-            "ahead": ["_ea = min(_e + 16, E - 1)", "_ra = _pos - delays[_ea]", "_ra = _ra + L if _ra < 0 else _ra", "prefetch(H[_b, sources[_ea], _ra, 0, 0])"],
-            "": []}[os.environ.get("PF", "")]
-
 def _network_block(kernel: KernelSpec) -> Driver:
     """``integrate_network_block``: blocks ``b0 .. b1 - 1`` of :data:`NETWORK_BLOCK` members
     that share the edges' ``delays`` (and ``fractions``), members innermost: ``X``, ``P``,
     ``C``, ``W``, ``CP``, ``SP`` padded to ``M`` members (a multiple of the block), the history
-    ``H[block, row, node, step, j]``, so an edge's delayed read of the block's members is one
-    vector load. Each member's sums run in ``integrate_network``'s order (the same numbers,
-    but for ``_vexp`` where the model calls ``exp``); ``out`` has the ``B`` members only."""
+    ``H[block, node, step, row, j]``, so an edge's delayed read of the block's members is one
+    vector load. Each member's sum over the edges is a scalar of its own, in
+    ``integrate_network``'s order (the same numbers, but for ``_vexp`` where the model calls
+    ``exp``); a node's coupling, step and record follow one another (a node's step reads only
+    its own coupling; the sums read the history); ``out`` has the ``B`` members only."""
     prog, cp = kernel.program, kernel.coupling
     n, n_p, n_c = len(prog.states), len(prog.parameters), len(prog.coupling_inputs)
     n_w, lanes = len(kernel.noise_states), NETWORK_BLOCK
@@ -414,38 +417,47 @@ def _network_block(kernel: KernelSpec) -> Driver:
     for k, stim in enumerate(kernel.stimuli):
         arguments = ["_t", *(f"SP[{offset + i}, {m}]" for i in range(len(stim.parameters)))]
         offset += len(stim.parameters)
-        stimuli += [*out(f"stimulus_{k}", arguments, [f"_v{k}"], f"_u{k}_"), f"{lane('_U', k)} = _v{k}"]
+        stimuli += out(f"stimulus_{k}", arguments, [f"_v{k}"], f"_u{k}_")
+        stimuli.append(f"{lane('_U', k)} = _v{k}")
     gather = ["_src = sources[_e]", "_row = _pos - delays[_e]  # (n - delay) % L",
               "_row = _row + L if _row < 0 else _row", "_w = weights[_e]"]  # fmt: skip
     if kernel.delays == "interpolate":
         gather += [_INTERPOLATED_READ[0], "_f = fractions[_e]"]
-    edge, post = [], []
+    zero, edge, sums, post = [], [], [], []  # each lane's sum in scalars, written out
     nodes = [] if cp is None or "N" in cp.parameters else ["float(N)"]
-    for number, (term, target) in enumerate(terms):
-        def delayed(q: int) -> str:
-            now = f"H[_b, _src, _row, {rows.index(q)}, _j]"
-            if kernel.delays != "interpolate":
-                return now
-            return f"(1.0 - _f) * {now} + _f * H[_b, _src, _prev, {rows.index(q)}, _j]"
+    for number, (term, _) in enumerate(terms):
+        for j in range(lanes):
 
-        values = [f"X[{q}, _node, {m}]" if side == "i" else delayed(q) for q, side in term]
-        edge += out("coupling_pre", [*values, *parameters], [f"_pre{number}"], f"_p{number}_")
-        edge.append(f"{lane('_A', number)} = {lane('_A', number)} + _w * _pre{number}")
+            def delayed(q: int, j=j) -> str:
+                now = f"H[_b, _src, _row, {rows.index(q)}, {j}]"
+                if kernel.delays != "interpolate":
+                    return now
+                return f"(1.0 - _f) * {now} + _f * H[_b, _src, _prev, {rows.index(q)}, {j}]"
+
+            values = [f"X[{q}, _node, _m0 + {j}]" if i == "i" else delayed(q) for q, i in term]
+            values += [f"CP[{i}, _m0 + {j}]" for i in range(n_cp)]
+            acc = f"_a{number}_{j}"
+            edge += out("coupling_pre", values, [f"_pre{number}_{j}"], f"_p{number}_{j}_")
+            edge.append(f"{acc} = {acc} + _w * _pre{number}_{j}")
+            zero.append(f"{acc} = 0.0")
+            sums.append(f"_A[{number * lanes + j}] = {acc}")
         post += out("coupling_post", [lane("_A", number), *parameters, *nodes],
                     [f"_post{number}"], f"_q{number}_")  # fmt: skip
     inputs = [f"{lane('_G', k)} = C[{k}, _node, {m}]" for k in range(n_c)]
     inputs += [f"{lane('_G', t)} = {lane('_G', t)} + _post{i}" for i, (_, t) in enumerate(terms)]
     inputs += [f"{lane('_G', s.target)} = {lane('_G', s.target)} + {lane('_U', k)} * SW[{k}, _node]"
                for k, s in enumerate(kernel.stimuli)]  # fmt: skip
-    arguments = [f"X[{q}, _node, {m}]" for q in range(n)] + [f"P[{q}, _node, {m}]" for q in range(n_p)]
+    arguments = [f"X[{q}, _node, {m}]" for q in range(n)]
+    arguments += [f"P[{q}, _node, {m}]" for q in range(n_p)]
     arguments += [lane("_G", k) for k in range(n_c)] + ["_t", "dt"]
     arguments += [f"W[_i, {q}, _node, {m}]" for q in range(n_w)]
     step = out("step", arguments, [f"_r{q}" for q in range(n)], "_s")
     step += [f"X[{q}, _node, {m}] = float(_r{q})" for q in range(n)]
     node = [
-        *lanes_of([f"{lane('_A', t)} = 0.0" for t in range(len(terms))]),
-        *(["for _e in range(indptr[_node], indptr[_node + 1]):", *_indent([*gather, *PREFETCH, *lanes_of(edge)], 1)]
+        *zero,
+        *(["for _e in range(indptr[_node], indptr[_node + 1]):", *_indent([*gather, *edge], 1)]
           if terms else []),
+        *sums,
         *lanes_of([*post, *inputs, *step]),
         "if _k >= 0:",
         *_indent(lanes_of([f"out[_k, {q}, _node, {m}] = X[{q}, _node, {m}]" for q in range(n)],
@@ -483,7 +495,7 @@ def _network_block(kernel: KernelSpec) -> Driver:
         Array("SP", "f64", (offset, "M")),
         Array("SW", "f64", (len(kernel.stimuli), "N")),
     )
-    sizes = (("N", "X", 1), ("M", "X", 2), ("L", "H", 2), ("B", "out", 3), ("E", "sources", 0))
+    sizes = (("N", "X", 1), ("M", "X", 2), ("L", "H", 2), ("B", "out", 3))
     return Driver("integrate_network_block", arrays, (*_CHUNK, *_SHARE), sizes,
                   "\n".join(_indent(body, 1)))  # fmt: skip
 

@@ -19,7 +19,11 @@ A compiled backend provides, per kernel, drivers with one calling convention:
   (n_edges, B) in steps, then, when the kernel interpolates its delays, ``fractions`` (n_edges,
   B), ``indptr``), coupling parameters ``CP`` (n, B), stimulus parameters
   ``SP`` (n, B) and weights ``SW`` (n_stimuli, N); ``out`` (rows, n_states, N, B). The coupling
-  is computed from the history once per step and held over its stages.
+  is computed from the history once per step and held over its stages;
+- ``integrate_network_block(...)``, the same arguments for members that share their delays:
+  ``X``, ``P``, ``C``, ``W``, ``CP`` and ``SP`` padded to whole blocks of
+  :data:`~brainspec.backends.loops.NETWORK_BLOCK` members, ``H`` (n_blocks, N, horizon,
+  n_history, NETWORK_BLOCK), ``delays`` and ``fractions`` (n_edges,); ``out`` unpadded.
 
 This module runs a :class:`~brainspec.lower.plan.RunPlan` through them chunk by chunk
 (:func:`simulate_members`, :func:`member_statistics`, :func:`simulate_network`) and splits
@@ -246,6 +250,11 @@ def _fractions(plan: RunPlan) -> tuple[np.ndarray, ...]:
     return () if fractions is None else (np.ascontiguousarray(fractions, dtype=np.float64),)
 
 
+#: networks of fewer members run one member at a time: a block of members costs about three
+#: single runs where its history outgrows the cache (HCP's 80 regions, 829 steps of delay)
+NETWORK_SERIAL_BELOW = NETWORK_BLOCK // 2
+
+
 def _shared_column(values: np.ndarray | None) -> np.ndarray | None:
     """The column every member shares of ``values`` ``(n_edges, n_batch)``, as a C-contiguous
     ``(n_edges,)`` array; None when members differ (a sweep of the conduction speed)."""
@@ -278,26 +287,28 @@ def simulate_network(plan: RunPlan, functions: dict) -> np.ndarray:
     ``functions``; the trace ``(n_records, n_states, n_nodes, n_batch)``.
 
     Members that share their delays run ``integrate_network_block``, :data:`NETWORK_BLOCK`
-    at a time (padded with copies of the last member), members innermost; a single member, or
-    members with delays of their own, ``integrate_network``, one at a time. The two give the
-    same numbers (bit for bit where the model, coupling and stimuli call no ``exp``).
+    at a time (padded with copies of the last member), members innermost; fewer than
+    :data:`NETWORK_SERIAL_BELOW` members, or members with delays of their own,
+    ``integrate_network``, one at a time. The two give the same numbers (bit for bit where the
+    model, coupling and stimuli call no ``exp``).
     """
     net = plan.network
     batch = plan.batch_shape[1]
     fractions = _fractions(plan)
     shared = [_shared_column(a) for a in (net.delays, *fractions)]
-    if batch == 1 or any(a is None for a in shared):
+    if batch < NETWORK_SERIAL_BELOW or any(a is None for a in shared):
         return _network_members(plan, functions["integrate_network"])
     rows = plan.kernel.coupling.history_states if plan.kernel.coupling is not None else ()
     lanes = NETWORK_BLOCK
     members = -(-batch // lanes) * lanes
-    ring = plan.history  # (horizon, rows, N, B); else the initial state, at every step
-    if ring is None:
-        ring = np.broadcast_to(plan.x0[list(rows)], (net.horizon, len(rows), *plan.x0.shape[1:]))
-    ring = _padded(ring, members).reshape(*ring.shape[:3], -1, lanes)
+    X = _padded(plan.x0, members)
     H = _aligned((members // lanes, net.n_nodes, net.horizon, max(len(rows), 1), lanes))
-    if rows:
+    if plan.history is not None:  # drawn (random initial conditions): (horizon, rows, N, B)
+        ring = _padded(plan.history, members).reshape(*plan.history.shape[:3], -1, lanes)
         H[...] = np.transpose(ring, (3, 2, 0, 1, 4))
+    elif rows:  # history before 0: the initial state
+        initial = X[list(rows)].reshape(len(rows), net.n_nodes, -1, lanes)
+        H[...] = np.transpose(initial, (2, 1, 0, 3))[:, :, None]
     SP = np.concatenate([*net.stimulus_params, np.zeros((0, batch))])
     f64 = np.float64
     edges = (
@@ -309,7 +320,6 @@ def simulate_network(plan: RunPlan, functions: dict) -> np.ndarray:
         _padded(SP, members),
         np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes),
     )
-    X = _padded(plan.x0, members)
     P, C = _padded(plan.params, members), _padded(plan.inputs, members)
     integrate = functions["integrate_network_block"]
     recorder = Recorder(plan)

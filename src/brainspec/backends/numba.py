@@ -13,7 +13,8 @@ Loop layout
     has no branches), which LLVM vectorises. Blocks run on a thread pool (the drivers release
     the GIL; :func:`run_blocks`), which compiles much faster than ``prange``. A run of fewer
     than :data:`SERIAL_BELOW` members runs one member at a time with its state in scalars.
-    Networks step every node at every step, batch members on the same pool.
+    Networks step every node at every step, in blocks of members sharing their delays
+    (members innermost) or member by member, on the same pool.
 Time chunks and noise
     The run goes chunk by chunk (:func:`~brainspec.lower.plan.time_chunks`); the state is
     carried between chunks in an array and the noise of each chunk is drawn on the host with

@@ -68,6 +68,10 @@ log = logging.getLogger(__name__)
 #: bytes of trace one chunk may hold while it runs
 DEFAULT_MEMORY_BUDGET = 256 * 2**20
 
+#: edge reads (steps x (edges + nodes) per member) of one chunk of a network sweep: a few
+#: seconds on a core of the compiled backends
+NETWORK_CHUNK_READS = 4e9
+
 #: times Dask runs a chunk's task again after it raised, before its members count as lost (a
 #: worker that dies is retried by Dask itself, ``distributed.scheduler.allowed-failures`` times)
 TASK_RETRIES = 1
@@ -244,7 +248,9 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
     kept rows (a few running statistics for reductions; none ``in_buffer``, where a local sweep
     writes its kept traces into the result's buffer), its whole trace where that is held
     (``dominant_frequency``, adaptive solvers, raw observations) and, in a network with delays,
-    its delay history and delays."""
+    its delay history and delays. A coupled network's chunk holds whole blocks of members for
+    the local threads (:data:`~brainspec.backends.loops.NETWORK_BLOCK` each), and no more
+    than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves."""
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
@@ -275,7 +281,17 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
             numbers += history_numbers(
                 lengths, speed, dt, n_history, n_nodes, interpolate=net.delays == "interpolate"
             )[1]
-    return int(max(1, min(memory_budget, memory_limit()) // (max(numbers, 1) * 8)))
+    size = int(max(1, min(memory_budget, memory_limit()) // (max(numbers, 1) * 8)))
+    if experiment.coupling is None or not lengths.size:
+        return size
+    from brainspec.backends.loops import NETWORK_BLOCK
+    from brainspec.backends.members import worker_threads
+
+    # a network: a block of members for every local thread, more while a chunk stays short
+    # (its members' edge reads under NETWORK_CHUNK_READS) so that the progress bar moves
+    blocks = NETWORK_BLOCK * worker_threads()
+    more = int(NETWORK_CHUNK_READS // (steps * (lengths.size + n_nodes))) // blocks * blocks
+    return min(size, max(blocks, more))
 
 
 def _busy_workers(client, n_members: int) -> int:

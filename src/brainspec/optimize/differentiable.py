@@ -47,7 +47,6 @@ Examples
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -123,6 +122,11 @@ class Forward:
         self._plan(experiment, name, seed)
         self._targets(experiment, name)
         self.chunk_steps = int(chunk_steps or max(1, round(math.sqrt(self.plan.n_steps))))
+        if self.W is not None:
+            from brainspec.optimize.segments import pad_noise
+
+            self.W = pad_noise(self.W, self.plan.n_steps, self.chunk_steps, self.block)
+        self._W = None
         self._jitted = {}
 
     # -- what is fixed ----------------------------------------------------------------------
@@ -149,17 +153,14 @@ class Forward:
                     hint="set Network(delays='interpolate'), whose delays read the history "
                     "linearly between steps",
                 )
-            if "fractions" not in inspect.signature(_network_step_of()).parameters:
-                raise SpecError(
-                    "this brainspec's array backends do not interpolate delays yet",
-                    hint=f"fit '{SPEED}' with method 'cma'",
-                )
             speed = opt.free_parameters[SPEED]
             self.slowest = speed.lo if speed.lo is not None and speed.lo > 0 else speed.value / 2
             overrides[SPEED] = np.array([self.slowest])
         plan = make_plan(experiment, parameter_values=overrides or None)
-        if seed is not None and (plan.sigma is not None or plan.random_start is not None):
-            plan.seed = int(seed)
+        integ = experiment.integration
+        own = integ.seed is not None or (integ.noise is not None and integ.noise.seed is not None)
+        if seed is not None and not own and plan.seed is not None:
+            plan.seed = int(seed)  # the seed when the experiment sets none
             plan.draw_initial()
         self.seed = plan.seed
         self.plan = plan
@@ -215,8 +216,6 @@ class Forward:
                 )
             else:
                 needed.append(target.observation)
-        if self.plan.n_transient >= self.plan.n_steps:
-            raise SpecError("nothing is recorded")
         self.observers = observers(experiment, self.plan, list(dict.fromkeys(needed)))
         periods = [o.period for o in self.observers.values()]
         self.block = math.lcm(*periods) if periods else 1
@@ -307,8 +306,7 @@ class Forward:
         for p in self.per_node:
             if np.shape(values[p]) != (n,):
                 raise SpecError(
-                    f"free parameter '{p}' is per node: give {n} values, not "
-                    f"{np.size(values[p])}"
+                    f"free parameter '{p}' is per node: give {n} values, not {np.size(values[p])}"
                 )
         if SPEED in values:
             speed = float(values[SPEED])
@@ -322,22 +320,17 @@ class Forward:
                 )
 
     # -- the run ----------------------------------------------------------------------------
-    def _run(self, theta, W):
-        """``name -> (values, times)`` of every observer, from a run with ``theta``."""
-        from brainspec.optimize.segments import run_segments
-
-        return run_segments(self, theta, W)
-
     def outputs(self, theta, W):
         """The targets' observations (jax arrays shaped as the numpy pipeline's) and each
         target's loss, from a run with ``theta``."""
         import jax.numpy as jnp
 
         from brainspec.optimize.jax_observe import connectivity, target_loss
+        from brainspec.optimize.segments import run_segments
 
-        series = self._run(theta, W)
+        series = run_segments(self, theta, W)
         observed = {}
-        for name, (values, times) in series.items():
+        for name, (values, _) in series.items():
             observed[name] = values[:, 0] if values.ndim == 3 and values.shape[1] == 1 else values
         for name, (source, discard, fisher_z) in self.fc.items():
             values, times = series[source]
@@ -386,10 +379,9 @@ class Forward:
                 else:
                     fn = lambda theta, W: self.outputs(theta, W)[0]  # noqa: E731
                 self._jitted[what] = jax.jit(fn)
-            import jax.numpy as jnp
-
-            W = None if self.W is None else jnp.asarray(self.W)
-            return jax.device_get(self._jitted[what](self._theta(values), W))
+            if self.W is not None and self._W is None:
+                self._W = jax.numpy.asarray(self.W)  # on the device once
+            return jax.device_get(self._jitted[what](self._theta(values), self._W))
 
     def loss(self, values: dict) -> float:
         """The weighted loss at ``values`` (name -> a number, or an array per node)."""
@@ -413,23 +405,18 @@ class Forward:
         return float(total), np.asarray(per_target), grads
 
 
-def _network_step_of():
-    from brainspec.backends.array_network import NetworkStep
-
-    return NetworkStep.of
-
-
 def differentiable(experiment, name: str, *, seed: int | None = None,
                    chunk_steps: int | None = None, checkpoint: bool = True,
                    truncate: int | None = None) -> Forward:  # fmt: skip
     """The jax forward model of optimisation ``name`` of ``experiment`` (a :class:`Forward`;
     see the module docstring).
 
-    ``seed`` is the noise seed of the fixed draws (default: the experiment's, or a fresh one
-    recorded in :attr:`Forward.seed`); ``chunk_steps`` the steps per checkpointed chunk
-    (default about the square root of the number of steps; rounded to whole sampling periods),
-    ``checkpoint=False`` keeps every step for the gradient instead (faster, memory linear in
-    the steps); ``truncate=K`` cuts the gradient every ``K`` steps (for chaotic regimes).
+    ``seed`` is the noise seed of the fixed draws when the experiment sets none (default: a
+    fresh one; the seed drawn with is :attr:`Forward.seed`); ``chunk_steps`` the steps per
+    checkpointed chunk (default about the square root of the number of steps; rounded to
+    whole sampling periods); ``checkpoint=False`` keeps every step for the gradient instead
+    (memory linear in the steps, and on a CPU no faster); ``truncate=K`` cuts the gradient
+    every ``K`` steps (for chaotic regimes).
     """
     return Forward(experiment, name, seed=seed, chunk_steps=chunk_steps, checkpoint=checkpoint,
                    truncate=truncate)  # fmt: skip

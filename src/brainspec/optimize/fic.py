@@ -22,8 +22,10 @@ its Jacobian would cost a run per region. The base step contracts where the gain
 about the slope of the map (a probe gives it: the first iteration runs every member twice in
 one batch, at ``J`` and at ``1.1 J``), and Anderson acceleration converges locally no slower
 than its base iteration (Toth and Kelley 2015, SIAM J Numer Anal 53:805). On the HCP group
-connectome (80 regions, ``G`` 0.3) it brings every region within 0.01 Hz in about 25
-iterations where the plain update needs more than 50. A weight changes by at most :data:`MAX_CHANGE` of itself per iteration (a step
+connectome (80 regions, ``coupling.a = 1``, runs of 1.2 s at dt 1 ms) it brings every region
+within 0.01 Hz in 16 (``G`` 0.15) to 33 (``G`` 0.3) iterations, where the plain update needs
+more than 50; near the edge of stability (``G`` 0.4) the target state relaxes in about a second
+and longer runs are needed (with 1.2 s it stalls near 0.1 Hz). A weight changes by at most :data:`MAX_CHANGE` of itself per iteration (a step
 from the high- to the low-activity branch is a jump the mixing must not extrapolate), and a
 region whose run is not finite keeps its weight and halves its next step. Every member's regions update at
 once; every iteration of all members is one batched run on the backend that ``"auto"`` picks

@@ -50,7 +50,7 @@ def value_and_grad(experiment, name: str, *, seed: int | None = None, **options)
     ``values`` maps free parameters (named as in the optimisation) to numbers, or for a
     ``per_node`` one to one number per node; parameters left out take their start values.
     ``gradients`` has the same keys (per-node ones: arrays of one derivative per node).
-    ``seed`` fixes the noise draws (default: the experiment's seed, or one drawn now; the
+    ``seed`` is the noise seed when the experiment sets none (default: one drawn now; the
     function's ``forward.seed``); ``options`` go to
     :func:`~brainspec.optimize.differentiable.differentiable` (``chunk_steps``,
     ``checkpoint``, ``truncate``). The first call compiles (seconds), later ones reuse it.
@@ -114,8 +114,7 @@ def _refuse(name, optimization) -> None:
     if optimization.tuners:
         raise SpecError(
             f"optimization '{name}': method 'adam' has no gradient through tuners (FIC)",
-            hint="tune first (brainspec.optimize.fic) and fit without tuners, or use method "
-            "'cma'",
+            hint="tune first (brainspec.optimize.fic) and fit without tuners, or use method 'cma'",
         )
     if optimization.replicates > 1:
         raise SpecError(
@@ -131,10 +130,11 @@ def run_adam(experiment, name: str, *, seed: int | None = None, progress: bool |
     ``max_steps`` steps, from each of ``starts`` start points of the search space); returns an
     :class:`~brainspec.results.OptimizationResult`.
 
-    ``seed`` is the noise seed of every evaluation (default: the experiment's, or a fresh one);
-    ``starts_from`` start values that replace the free parameters' own. Each step evaluates
-    the loss and its gradient at the current point and takes one Adam step in the search
-    space; a point whose loss or gradient is not finite is recorded and the step skipped.
+    ``seed`` is the noise seed of every evaluation when the experiment sets none (default: a
+    fresh one); ``starts_from`` start values that replace the free parameters' own. Each step
+    evaluates the loss and its gradient at the current point and takes one Adam step in the
+    search space; a point whose loss or gradient is not finite is recorded and the step
+    skipped.
 
     The history has, over ``step``: ``loss`` (at the step's point), ``best_loss`` (the best so
     far), ``target_loss`` (``target``), ``value`` (``parameter``: the point's values, a

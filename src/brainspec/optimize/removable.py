@@ -5,9 +5,10 @@ Abbott and Chance's transfer function of the Wong-Wang models, ``(a x - b) / (1 
 there is NaN, and near it loses every digit. :func:`smooth_program` rewrites every such quotient
 ``R / (1 - exp(-y))`` with ``y = c R`` (and ``R / (exp(y) - 1)``) of a lowered program as
 ``R/y * rate(y)``, ``rate(u) = u / (1 - exp(-u))``, a function smooth everywhere that
-:func:`rate` evaluates safely: its series ``1 + u/2 + u**2/12`` near 0 and on each side of it a
-form that neither overflows nor divides by zero, each branch fed only arguments it is safe at
-(the "double where"), so that neither value nor gradient is ever NaN. The rewritten program is
+:func:`rate` evaluates safely: its series ``1 + u/2 + u**2/12`` near 0, ``u / -expm1(-u)``
+elsewhere, the latter fed only arguments it is safe at (the "double where": away from 0, and
+above -300, where ``exp(-u)`` would overflow), so that neither value nor gradient is ever
+NaN. The rewritten program is
 the differentiable path's only: the backends' kernels are left as they are.
 
 Examples
@@ -39,15 +40,13 @@ _SERIES = 1e-4
 
 
 def rate(u):
-    """``u / (1 - exp(-u))`` (its limit 1 at 0), with a finite value and gradient everywhere."""
+    """``u / (1 - exp(-u))`` (its limit 1 at 0), with a finite value and gradient everywhere:
+    its series near 0, and below ``u = -300`` (where it is below 1e-127) its value there."""
     import jax.numpy as jnp
 
     small = jnp.abs(u) < _SERIES
-    positive = u > 0
-    up = jnp.where(positive & ~small, u, 1.0)
-    un = jnp.where(~positive & ~small, u, -1.0)
-    big = jnp.where(positive, up / -jnp.expm1(-up), un * jnp.exp(un) / jnp.expm1(un))
-    return jnp.where(small, 1.0 + u * (0.5 + u / 12.0), big)
+    safe = jnp.where(small, 1.0, jnp.maximum(u, -300.0))
+    return jnp.where(small, 1.0 + u * (0.5 + u / 12.0), safe / -jnp.expm1(-safe))
 
 
 def _quotient(factor: sympy.Expr):
@@ -98,9 +97,7 @@ def smooth_program(program):
     when nothing is rewritten."""
     assignments = tuple((s, smooth_expression(e)) for s, e in program.assignments)
     derivatives = tuple(smooth_expression(e) for e in program.derivatives)
-    noise = (
-        None if program.noise is None else tuple(smooth_expression(e) for e in program.noise)
-    )
+    noise = None if program.noise is None else tuple(smooth_expression(e) for e in program.noise)
     if (assignments, derivatives, noise) == (
         program.assignments, program.derivatives, program.noise,
     ):  # fmt: skip

@@ -101,6 +101,8 @@ class EdgeList(SpecModel):
         """``(sources, targets, weights, lengths)`` as numpy arrays, in the listed order
         (``lengths`` is empty without lengths).
 
+        Examples
+        --------
         >>> [a.tolist() for a in EdgeList(sources=[1], targets=[0], weights=[2]).arrays()]
         [[1], [0], [2.0], []]
         """
