@@ -16,7 +16,9 @@ neurolib's time for its own job.
 Times are best-of-N wall clock; other jobs share the machine, so the ratios are the numbers to
 read. Beside each wall-clock ratio, the ratio of CPU time (both threads of the sweep), which a
 loaded machine disturbs less: on two free cores the sweep's wall time is about half its CPU
-time, so half the CPU ratio is what the target reads on such a machine. ``python benchmarks/bench_network_sweep.py [DURATION_MS [NEUROLIB_DURATION_MS]]``.
+time, so half the CPU ratio is what the target reads on such a machine.
+
+``python benchmarks/bench_network_sweep.py [DURATION_MS [NEUROLIB_DURATION_MS]]``.
 """
 
 from __future__ import annotations
@@ -117,8 +119,8 @@ def best_times(fn, repeat: int) -> tuple[float, float]:
 
 def main() -> None:
     hcp = datasets.load("hcp")
-    print(f"16-member coupling sweeps, HCP 80 regions with delays, dt {DT} ms; "
-          f"threads {members.worker_threads()}; best-of-N wall clock on a shared machine")  # fmt: skip
+    print(f"16-member coupling sweeps, HCP 80 regions with delays, dt {DT} ms; threads "
+          f"{members.worker_threads()}; best-of-N wall clock on a shared machine")  # fmt: skip
     for backend in ("llvm", "numba"):
         exp = suphopf(hcp)
         exp.run(backend)  # compile
@@ -136,8 +138,9 @@ def main() -> None:
     sweep(exp, "K", "llvm", ["mean"])()
     one = best_of(lambda: exp.run("llvm"), repeat=2)
     ours, ours_cpu = best_times(sweep(exp, "K", "llvm", ["mean"]), repeat=2)
-    print(f"neurolib's Hopf job, {NEUROLIB_DURATION / 1e3:g} s, llvm: one run {one:.2f} s (neurolib published "
-          f"{NEUROLIB_SINGLE_S} s); 16-member sweep {ours:.2f} s (CPU {ours_cpu:.2f} s) = "
+    print(f"neurolib's Hopf job, {NEUROLIB_DURATION / 1e3:g} s, llvm: one run {one:.2f} s "
+          f"(neurolib published {NEUROLIB_SINGLE_S} s); 16-member sweep {ours:.2f} s "
+          f"(CPU {ours_cpu:.2f} s) = "
           f"{ours / (16 * one):.2f}x 16 single runs; against neurolib's published "
           f"{NEUROLIB_PUBLISHED_S} s: "
           f"{ours / NEUROLIB_PUBLISHED_S:.2f}x (target <= 0.25; two machines)")  # fmt: skip

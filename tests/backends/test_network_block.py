@@ -15,6 +15,7 @@ import pytest
 
 from brainspec import Dynamics, SimulationExperiment
 from brainspec.backends import llvm, members
+from brainspec.backends import numpy as numpy_backend
 from brainspec.backends.loops import NETWORK_BLOCK, driver
 from brainspec.engine.run import make_plan
 from brainspec.schema import Coupling, Exploration, ExplorationAxis, Network, Noise, Stimulus
@@ -113,6 +114,8 @@ def test_the_block_driver_gives_the_member_drivers_bits_on_llvm(case):
     assert used and blocked.shape == (160, 2, 4, 11)
     np.testing.assert_array_equal(blocked, one_by_one)
     assert np.ptp(blocked[-1, 0, 1]) > 1e-3  # the members differ
+    # and the numpy backend's vectorised ring buffer, written independently
+    np.testing.assert_allclose(blocked, numpy_backend.simulate(plan), rtol=1e-12, atol=1e-13)
 
 
 def test_numba_agrees_with_noise_stimuli_interpolation_and_two_coupling_variables():

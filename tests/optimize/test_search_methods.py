@@ -252,3 +252,15 @@ def test_the_new_fields_round_trip_through_yaml(synthetic):
     again = SimulationExperiment.from_yaml(exp.render("yaml"))
     assert again.optimizations["fit"] == exp.optimizations["fit"]
     assert again.optimizations["fit"].free_parameters["I"].per_node
+
+
+def test_with_values_sets_every_kind_of_free_parameter():
+    from brainspec.optimize import with_values
+
+    exp = with_values(
+        delayed_network(0.1, 0.0, seed=2),
+        {"network.conduction_speed": 4.5, "coupling.a": 0.2, "I": [0.1, 0.2, 0.3, 0.4, 0.5]},
+    )
+    assert exp.network.conduction_speed == 4.5
+    assert exp.coupling.parameters["a"].value == 0.2
+    assert exp.dynamics.parameters["I"].value == [0.1, 0.2, 0.3, 0.4, 0.5]

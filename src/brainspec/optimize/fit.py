@@ -210,7 +210,7 @@ def set_values(experiment, values: dict):
         value = np.asarray(value, dtype=float)
         value = float(value) if value.ndim == 0 else value.tolist()
         if name == "network.conduction_speed":
-            experiment.network.conduction_speed = value
+            experiment.network.parameters["conduction_speed"].value = value
         elif name.startswith("coupling."):
             experiment.coupling.parameters[name.removeprefix("coupling.")].value = value
         elif name.startswith("stimulus."):
