@@ -254,7 +254,7 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
-    from brainspec.engine.run import history_numbers
+    from brainspec.engine.network import history_numbers
     from brainspec.lower.network import lower_coupling
     from brainspec.network.connectome import edges
     from brainspec.symbolic.modes import per_mode

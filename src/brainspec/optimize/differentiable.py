@@ -175,10 +175,10 @@ class Forward:
 
             self.H0 = initial_history(plan)
             if SPEED in self.names:
-                from brainspec.engine.run import _delay_factor
+                from brainspec.engine.network import delay_factor
                 from brainspec.network.connectome import edges
 
-                lengths = edges(experiment.network)[3] * _delay_factor(experiment)
+                lengths = edges(experiment.network)[3] * delay_factor(experiment)
                 self.lengths = lengths[:, None]  # d = lengths / speed / dt, as the engine's
             self.coupling_index = {
                 f"coupling.{p}": i for i, p in enumerate(experiment.coupling.parameters)

@@ -96,7 +96,7 @@ class NetworkCoupling:
 
 def network_coupling(experiment, program=None) -> NetworkCoupling | None:
     """The :class:`NetworkCoupling` of ``experiment`` (``None`` without a coupling)."""
-    from brainspec.engine.run import network_arrays
+    from brainspec.engine.network import network_arrays
     from brainspec.lower.network import NODES, lower_coupling
     from brainspec.lower.program import program_of
 
