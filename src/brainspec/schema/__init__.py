@@ -20,9 +20,10 @@ from brainspec.schema.dynamics import (
     Range,
     StateVariable,
 )
+from brainspec.schema.edges import EdgeList
 from brainspec.schema.experiment import Integration, Noise, SimulationExperiment
 from brainspec.schema.exploration import Exploration, ExplorationAxis
-from brainspec.schema.network import Coupling, EdgeList, Network, Node, Stimulus
+from brainspec.schema.network import Coupling, Network, Node, Stimulus
 from brainspec.schema.observation import Observation
 from brainspec.schema.optimization import FIC, FreeParameter, Optimization, Target
 
