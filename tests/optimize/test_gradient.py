@@ -376,3 +376,29 @@ def _decay_rows(k: float) -> np.ndarray:
         x = x + 0.1 * (k - x) * (1 - 0.05)
         rows.append([x])
     return np.array(rows)
+
+
+def test_the_noise_intensity_has_a_gradient_through_the_fixed_draws():
+    """The draws are fixed; a free intensity scales them: the forward at 0.02 equals the numpy
+    run at 0.02 (same seed), and the gradient equals central differences."""
+    from brainspec.optimize import with_values
+
+    n = 3
+    exp = _wong_wang(n)
+    exp.integration.duration = 300.0
+    exp.observations = {"S": Observation(kind="temporal_average", period=5.0)}
+    data = np.random.default_rng(2).uniform(0.0, 0.3, (60, n))
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={"noise.intensity.S": FreeParameter(value=0.01, lo=0.001, hi=0.1)},
+        targets={"S": Target(observation="S", data=data, loss="rmse")}, method="adam",
+    )  # fmt: skip
+    forward = differentiable(exp, "fit")
+    at = {"noise.intensity.S": 0.02}
+    expected = with_values(exp, at).run("numpy").observations["S"].data.values
+    np.testing.assert_allclose(forward.observations(at)["S"], expected, rtol=0, atol=1e-12)
+    _, _, grads = forward.value_and_grad(at)
+    h = 1e-6
+    fd = (forward.loss({"noise.intensity.S": 0.02 + h})
+          - forward.loss({"noise.intensity.S": 0.02 - h})) / (2 * h)  # fmt: skip
+    assert abs(grads["noise.intensity.S"]) > 1e-4
+    assert abs(grads["noise.intensity.S"] - fd) <= 1e-6 * abs(fd) + 1e-9

@@ -79,7 +79,7 @@ def test_free_parameter_errors_name_the_field(kwargs, message):
 
 def test_target_errors():
     with pytest.raises(SpecError, match="Target.loss"):
-        Target(observation="fc", data=[[1.0]], loss="ks")
+        Target(observation="fc", data=[[1.0]], loss="kl")
     with pytest.raises(SpecError, match="Target.data: data holds values that are not finite"):
         Target(observation="fc", data=[[np.nan]])
     with pytest.raises(SpecError, match="Target.data: data must be a rectangular array"):

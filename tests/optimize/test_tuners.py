@@ -8,8 +8,15 @@ import pytest
 from brainspec import SimulationExperiment, SpecError
 from brainspec.models import load_model
 from brainspec.optimize.fic import fic
-from brainspec.schema import FIC, Exploration, ExplorationAxis, FreeParameter, Observation
-from brainspec.schema import Optimization, Target
+from brainspec.schema import (
+    FIC,
+    Exploration,
+    ExplorationAxis,
+    FreeParameter,
+    Observation,
+    Optimization,
+    Target,
+)
 
 TUNING = FIC(duration=1000.0, transient=600.0)
 

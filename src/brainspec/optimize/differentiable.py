@@ -169,6 +169,7 @@ class Forward:
         self.W = None
         if plan.sigma is not None:
             self.W = noise_increments(plan.rng(), plan.n_steps, plan.sigma, plan.dt)
+        self.noise_scale = _noise_scale(experiment, plan, self.names)
         net = plan.network
         if net is not None:
             from brainspec.backends.array_network import initial_history
@@ -328,6 +329,11 @@ class Forward:
         from brainspec.optimize.jax_observe import connectivity, target_loss
         from brainspec.optimize.segments import run_segments
 
+        if self.noise_scale:  # the fixed draws, scaled to the free intensities
+            factor = jnp.ones(W.shape[-3])
+            for p, (rows, base) in self.noise_scale.items():
+                factor = factor.at[rows].set(theta[p] / base)
+            W = W * factor[:, None, None]
         series = run_segments(self, theta, W)
         observed = {}
         for name, (values, _) in series.items():
@@ -403,6 +409,31 @@ class Forward:
         (total, per_target), grads = self._call("grad", values)
         grads = {p: (np.asarray(g) if p in self.per_node else float(g)) for p, g in grads.items()}
         return float(total), np.asarray(per_target), grads
+
+
+def _noise_scale(experiment, plan, names) -> dict:
+    """``name -> (rows of the noise increments, the intensity they were drawn with)`` of the
+    free noise intensities (:func:`~brainspec.engine.run.noise_parameters`): the draws are
+    fixed, so an intensity scales its rows."""
+    from brainspec.engine.run import noise_parameters
+    from brainspec.symbolic.modes import element
+
+    out = {}
+    states = plan.kernel.program.states
+    for p, targets in noise_parameters(experiment).items():
+        if p not in names:
+            continue
+        rows = [r for r, i in enumerate(plan.kernel.noise_states)
+                if element(states[i])[0] in targets]  # fmt: skip
+        if not rows or plan.kernel.noise != "additive" or plan.ntau > 0:
+            raise SpecError(
+                f"free parameter '{p}': the gradient scales additive white noise drawn with a "
+                "nonzero intensity",
+                hint="start from a nonzero intensity; for multiplicative or coloured noise use "
+                "method 'cma'",
+            )
+        out[p] = (np.array(rows), float(plan.sigma[rows[0], 0, 0]))
+    return out
 
 
 def differentiable(experiment, name: str, *, seed: int | None = None,

@@ -28,25 +28,42 @@ __all__ = [
 
 
 def loss(kind: str, simulated, target) -> float:
-    """The loss ``kind`` between ``simulated`` and ``target`` (arrays of the same shape).
+    """The loss ``kind`` between ``simulated`` and ``target``.
 
     ``"correlation"`` is ``1 - r``, Pearson's correlation of the upper triangles (without the
     diagonal) of square matrices, of all values otherwise; ``"rmse"`` the root mean square
-    difference (of the same entries). ``NaN`` when ``simulated`` is not finite or does not vary.
+    difference (of the same entries; both need arrays of one shape). ``"ks"`` is the
+    Kolmogorov-Smirnov distance between the two sets of values (the largest gap between their
+    empirical distribution functions), which need not have one shape: an FCD matrix
+    (:func:`~brainspec.observe.fcd.fcd`) gives its values between windows that do not overlap,
+    a square matrix its upper triangle, anything else all its values; a flat target is a
+    distribution already (an empirical FCD's pooled values). ``NaN`` when ``simulated`` is
+    not finite or does not vary.
 
     Examples
     --------
     >>> fc = np.array([[1.0, 0.3, 0.1], [0.3, 1.0, 0.5], [0.1, 0.5, 1.0]])
     >>> loss("correlation", fc, fc), loss("correlation", fc, 2 * fc - 1)
     (0.0, 0.0)
+    >>> loss("ks", [0.1, 0.2, 0.3, 0.4], [0.3, 0.4, 0.5, 0.6])  # half of each lies apart
+    0.5
     """
+    if kind == "ks":
+        s, t = _distribution(simulated), _distribution(target)
+        if s.size == 0 or not np.all(np.isfinite(s)):
+            return float("nan")
+        both = np.concatenate([s, t])
+        gap = np.abs(np.searchsorted(np.sort(s), both, side="right") / s.size
+                     - np.searchsorted(np.sort(t), both, side="right") / t.size)  # fmt: skip
+        return round(float(gap.max()), 15)
     s, t = np.asarray(simulated, dtype=float), np.asarray(target, dtype=float)
     if s.shape != t.shape:
         s = np.squeeze(s)
     if s.shape != t.shape:
         raise SpecError(
             f"the observation has shape {s.shape}, its target's data {t.shape}",
-            hint="give data of the observation's shape (for FC: nodes x nodes of the network)",
+            hint="give data of the observation's shape (for FC: nodes x nodes of the network); "
+            "loss 'ks' compares distributions of any size",
         )
     if s.ndim == 2 and s.shape[0] == s.shape[1] and s.shape[0] > 1:
         upper = np.triu_indices(s.shape[0], 1)
@@ -63,6 +80,19 @@ def loss(kind: str, simulated, target) -> float:
             return float("nan")
         return round(1.0 - float(sd @ td) / norm, 15)
     raise SpecError(f"unknown loss '{kind}'")
+
+
+def _distribution(values) -> np.ndarray:
+    """The values :func:`loss` ``"ks"`` compares (see there), flat."""
+    dims = getattr(values, "dims", ())
+    if "window" in dims and "window_" in dims:
+        from brainspec.observe.fcd import fcd_values
+
+        return fcd_values(values)
+    array = np.squeeze(np.asarray(values, dtype=float))
+    if array.ndim == 2 and array.shape[0] == array.shape[1] > 1:
+        array = array[np.triu_indices(array.shape[0], 1)]
+    return array.ravel()
 
 
 def _optimization(experiment, name: str):
@@ -83,20 +113,27 @@ def target_data(experiment, name: str) -> dict[str, np.ndarray]:
         where = f"optimization '{name}', target '{key}'"
         reference = target.reference
         labels = None
+        observation = experiment.observations.get(target.observation)
+        kind = getattr(observation, "kind", None)
+        kind = getattr(kind, "name", kind)
         if reference is None:
             data = np.asarray(target.data, dtype=float)
         else:
             from brainspec.datasets import load
 
-            dataset, subject, _ = reference
+            dataset, subject, field = reference
             empirical = load(dataset, dataset_subject(dataset, subject))
-            data = np.asarray(empirical.fc.values, dtype=float)
             labels = [node.label for node in empirical.network.nodes or []]
-        observation = experiment.observations.get(target.observation)
-        kind = getattr(observation, "kind", None)
-        kind = getattr(kind, "name", kind)
+            if field == "fcd":
+                data = _empirical_fcd(experiment, where, target, observation, kind, empirical)
+            else:
+                data = np.asarray(empirical.fc.values, dtype=float)
         square = data.ndim == 2 and data.shape[0] == data.shape[1]
-        if kind == "functional_connectivity" or reference is not None or square:
+        if (
+            kind == "functional_connectivity"
+            or (reference is not None and data.ndim == 2)
+            or (square and kind != "fcd")
+        ):
             _check_nodes(experiment, where, target.data, data, labels)
         if target.loss == "correlation" and np.isnan(loss("correlation", data, data)):
             raise SpecError(
@@ -106,6 +143,32 @@ def target_data(experiment, name: str) -> dict[str, np.ndarray]:
             )
         out[key] = data
     return out
+
+
+def _empirical_fcd(experiment, where, target, observation, kind, empirical) -> np.ndarray:
+    """The pooled FCD values of a dataset's subjects (each subject's BOLD, windows as the
+    target's FCD observation has them), for loss ``"ks"``."""
+    from brainspec.observe.derived import parameters
+    from brainspec.observe.fcd import fcd, fcd_values
+    from brainspec.symbolic.scale import run_time
+
+    if kind != "fcd" or target.loss != "ks":
+        raise SpecError(
+            f"{where}: an empirical FCD ('{target.data}') is a distribution of values, matched "
+            "by an fcd observation with loss 'ks'",
+            hint="observe kind 'fcd' and give the target loss='ks'",
+        )
+    unit = run_time(experiment).unit
+    if unit not in ("ms", "s"):
+        raise SpecError(f"{where}: an empirical FCD needs a run in ms or s, not {unit}")
+    second = 1000.0 if unit == "ms" else 1.0
+    p = parameters(target.observation, observation, {"window": 60.0 * second,
+                                                     "step": 2.0 * second}, "an FCD")  # fmt: skip
+    bold = empirical.bold
+    series = [bold] if "subject" not in bold.dims else [bold.isel(subject=i)
+                                                        for i in range(bold.sizes["subject"])]  # fmt: skip
+    values = [fcd_values(fcd(b, p["window"] / second, p["step"] / second)) for b in series]
+    return np.concatenate(values)
 
 
 def dataset_subject(dataset: str, subject):
@@ -216,6 +279,10 @@ def set_values(experiment, values: dict):
         elif name.startswith("stimulus."):
             _, key, parameter = name.split(".", 2)
             experiment.stimuli[key].parameters[parameter].value = value
+        elif name == "noise.intensity":
+            experiment.integration.noise.intensity = value
+        elif name.startswith("noise.intensity."):
+            experiment.integration.noise.intensity[name.removeprefix("noise.intensity.")] = value
         else:
             experiment.dynamics.parameters[name].value = value
     return experiment
@@ -270,8 +337,7 @@ def run_optimization(
         before = (previous or {}).get(optimization.start_from)
         if before is None:
             raise SpecError(
-                f"optimization '{name}' starts from '{optimization.start_from}', which has "
-                "not run",
+                f"optimization '{name}' starts from '{optimization.start_from}', which has not run",
                 hint="run the experiment (it orders its optimisations), or pass previous=",
             )
         experiment = experiment.model_copy(deep=True)

@@ -72,11 +72,11 @@ def _member_losses(swept, targets, data, n_members: int) -> np.ndarray:
         for i in range(n_members):
             member = observed.isel(member=i)
             if "replicate" in member.dims:
-                each = [loss(target.loss, member.isel(replicate=r).values, data[key])
+                each = [loss(target.loss, member.isel(replicate=r), data[key])
                         for r in range(member.sizes["replicate"])]  # fmt: skip
                 out[i, j] = float(np.mean(each))
             else:
-                out[i, j] = loss(target.loss, member.values, data[key])
+                out[i, j] = loss(target.loss, member, data[key])
     return out
 
 

@@ -28,8 +28,10 @@ from brainspec.schema.base import SpecModel, behaviour
 __all__ = ["FIC", "LOSSES", "FreeParameter", "Optimization", "Target"]
 
 #: the losses a target may use: ``correlation`` is 1 - Pearson's r (of the upper triangles of
-#: square matrices, of all values otherwise), ``rmse`` the root mean square difference
-LOSSES = ("correlation", "rmse")
+#: square matrices, of all values otherwise), ``rmse`` the root mean square difference, ``ks``
+#: the Kolmogorov-Smirnov distance of the two sets of values (an FCD's, for example: no
+#: gradient, so gradient-free methods only)
+LOSSES = ("correlation", "rmse", "ks")
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 
@@ -117,7 +119,9 @@ class FreeParameter(SpecModel):
 class Target(SpecModel):
     """What one observation should match: ``data`` (an array, kept as nested lists, or a
     dataset reference ``"<dataset>:<subject or group>:fc"`` read by
-    :func:`brainspec.datasets.load`), the ``loss`` (see :data:`LOSSES`) and its ``weight``.
+    :func:`brainspec.datasets.load`; ``":fcd"`` for the subjects' FCD values, with the windows
+    of the target's FCD observation, matched by loss ``"ks"``), the ``loss`` (see
+    :data:`LOSSES`) and its ``weight``.
 
     Examples
     --------
@@ -131,13 +135,13 @@ class Target(SpecModel):
     >>> Target(observation="fc", data="hcp:fc")
     Traceback (most recent call last):
     ...
-    brainspec.errors.SpecError: Target.data: dataset reference 'hcp:fc' is not '<dataset>:<subject or group>:fc'
-      hint: for example 'hcp:group:fc' (the group's FC) or 'hcp:0:fc' (the first subject's)
+    brainspec.errors.SpecError: Target.data: dataset reference 'hcp:fc' is not '<dataset>:<subject or group>:fc' (or ':fcd')
+      hint: for example 'hcp:group:fc' (the group's FC), 'hcp:0:fc' (the first subject's) or 'hcp:group:fcd' (the subjects' FCD values, for loss 'ks')
     """
 
     observation: str
     data: str | float | list[Any]
-    loss: Literal["correlation", "rmse"] = "correlation"
+    loss: Literal["correlation", "rmse", "ks"] = "correlation"
     weight: Annotated[float, Field(gt=0, allow_inf_nan=False)] = 1.0
 
     @field_validator("data", mode="before")
@@ -155,11 +159,12 @@ class Target(SpecModel):
     def _check_data(cls, value: Any) -> Any:
         if isinstance(value, str):
             parts = value.split(":")
-            if len(parts) != 3 or not all(parts) or parts[2] != "fc":
+            if len(parts) != 3 or not all(parts) or parts[2] not in ("fc", "fcd"):
                 raise SpecError(
-                    f"dataset reference '{value}' is not '<dataset>:<subject or group>:fc'",
-                    hint="for example 'hcp:group:fc' (the group's FC) or 'hcp:0:fc' (the first "
-                    "subject's)",
+                    f"dataset reference '{value}' is not '<dataset>:<subject or group>:fc' "
+                    "(or ':fcd')",
+                    hint="for example 'hcp:group:fc' (the group's FC), 'hcp:0:fc' (the first "
+                    "subject's) or 'hcp:group:fcd' (the subjects' FCD values, for loss 'ks')",
                 )
             return value
         import numpy as np
