@@ -402,3 +402,27 @@ def test_the_noise_intensity_has_a_gradient_through_the_fixed_draws():
           - forward.loss({"noise.intensity.S": 0.02 - h})) / (2 * h)  # fmt: skip
     assert abs(grads["noise.intensity.S"]) > 1e-4
     assert abs(grads["noise.intensity.S"] - fd) <= 1e-6 * abs(fd) + 1e-9
+
+
+def test_adam_recovers_the_coupling_and_each_regions_input():
+    """Synthetic data from G* = 0.3 and a regional input per node; FC alone leaves the inputs
+    nearly degenerate with the coupling, so the averages of S are a second target. Adam from
+    G = 0.2 and I_o = 0.3 on every node lands near all six (measured: G 0.3002, inputs
+    within 0.003 after 80 steps)."""
+    true_inputs = [0.28, 0.33, 0.30, 0.35, 0.31]
+    truth = _resting(g=0.3, i_o=true_inputs).run("numpy").observations
+    exp = _resting()
+    exp.optimizations["fit"] = Optimization(
+        free_parameters={
+            "coupling.a": FreeParameter(value=0.2, lo=0.0, hi=2.0),
+            "I_o": FreeParameter(value=0.3, lo=0.2, hi=0.45, per_node=True),
+        },
+        targets={"fc": Target(observation="fc", data=truth["fc"].data.values, loss="rmse"),
+                 "avg": Target(observation="avg", data=truth["avg"].data.values, loss="rmse")},
+        method="adam", max_steps=80, learning_rate=0.1,
+    )  # fmt: skip
+    fit = exp.run("numpy").optimizations["fit"]
+    assert fit.history["loss"][0] > 100 * fit.loss
+    assert abs(fit.best["coupling.a"] - 0.3) < 0.01
+    np.testing.assert_allclose(fit.best["I_o"], true_inputs, atol=0.005)
+    assert fit.history["value"].sizes == {"step": 80, "parameter": 6}
