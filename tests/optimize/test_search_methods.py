@@ -264,3 +264,25 @@ def test_with_values_sets_every_kind_of_free_parameter():
     assert exp.network.conduction_speed == 4.5
     assert exp.coupling.parameters["a"].value == 0.2
     assert exp.dynamics.parameters["I"].value == [0.1, 0.2, 0.3, 0.4, 0.5]
+
+
+def test_a_fit_on_a_dask_cluster_equals_the_local_fit(synthetic):
+    """Each generation's chunks (per-node values in the YAML the workers read) run on the
+    cluster's workers; the losses are the local ones."""
+    from distributed import Client, LocalCluster
+
+    exp = delayed_network(0.1, 0.0, seed=2)
+    exp.integration.duration = exp.observations["mean"].period = 2000.0
+    exp.optimizations["fit"] = Optimization(
+        free_parameters=free(), targets=targets(synthetic), max_steps=2, population=4, seed=0
+    )
+    local = run_optimization(exp, "fit", backend="numpy")
+    with (
+        LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster,
+        Client(cluster) as client,
+    ):
+        remote = run_optimization(exp, "fit", backend="numpy", client=client)
+    np.testing.assert_array_equal(
+        remote.history["population_loss"].values, local.history["population_loss"].values
+    )
+    assert remote.best == local.best
