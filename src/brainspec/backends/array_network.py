@@ -83,9 +83,10 @@ class NetworkStep:
     #: per stimulus: (input, function of t and its parameters, parameters (1, batch), weights)
     stimuli: tuple
     targets: object  # (edges,)
-    sources: object  # (edges, 1)
+    offsets: object  # (edges, batch): where each edge's source and member sit in a history row
+    row_size: int  # the numbers of one history row (nodes x batch)
+    step_size: int  # the numbers of one step of history (rows x nodes x batch)
     delays: object  # (edges, batch), in steps
-    members: np.ndarray  # (1, batch)
     horizon: int
     fractions: object = None  # (edges, batch): interpolated reads (None: rounded delays)
 
@@ -113,6 +114,7 @@ class NetworkStep:
         it, and differentiates it in ``f``)."""
         cp = kernel.coupling
         rows = cp.history_states if cp is not None else ()
+        batch = delays.shape[1]
         stimuli = tuple(
             (
                 stim.target,
@@ -134,9 +136,10 @@ class NetworkStep:
             post_extra=() if cp is None or NODES in cp.parameters else (float(n_nodes),),
             stimuli=stimuli,
             targets=targets,
-            sources=sources[:, None],
+            offsets=sources[:, None] * batch + np.arange(batch)[None, :],
+            row_size=n_nodes * batch,
+            step_size=max(len(rows), 1) * n_nodes * batch,
             delays=delays,
-            members=np.arange(delays.shape[1])[None, :],
             horizon=horizon,
             fractions=fractions,
         )
@@ -165,11 +168,15 @@ class NetworkStep:
 
     def _delayed(self, H, past, s):
         """State ``s`` of each edge's source at its delay (``past``: the ring positions of
-        ``n - k``), interpolated with the step before when there are fractions."""
-        now = H[past, self.rows[s], self.sources, self.members]
+        ``n - k``), interpolated with the step before when there are fractions. One gather
+        from the flat history (``H[past, row, source, member]`` as one index), which jax
+        differentiates and recomputes much faster than a gather by four index arrays."""
+        flat = H.reshape(-1)
+        offsets = self.offsets + self.rows[s] * self.row_size
+        now = flat[past * self.step_size + offsets]
         if self.fractions is None:
             return now
-        before = H[(past - 1) % self.horizon, self.rows[s], self.sources, self.members]
+        before = flat[((past - 1) % self.horizon) * self.step_size + offsets]
         return (1.0 - self.fractions) * now + self.fractions * before
 
 
