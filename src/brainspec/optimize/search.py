@@ -135,11 +135,6 @@ class MultiStartCMA:
         ]  # fmt: skip
         self.population = population
 
-    @property
-    def size(self) -> int:
-        """Candidates per generation."""
-        return self.population * len(self.searches)
-
     def ask(self) -> np.ndarray:
         return np.concatenate([es.ask() for es in self.searches])
 
@@ -183,7 +178,7 @@ class TPESearch:
         sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True)
         self.study = optuna.create_study(sampler=sampler, direction="minimize")
         self.space = space
-        self.population = self.size = population
+        self.population = population
         self.distributions = {
             label: optuna.distributions.FloatDistribution(p.lo, p.hi, log=p.transform == "log")
             for label, p in zip(space.labels, self._each(space.free), strict=True)
