@@ -20,7 +20,7 @@ SOURCE = Path(brainspec.__file__).parent
 
 #: the parts of brainspec, from the ground floor up (docs/architecture.md draws the same picture)
 ORDER = [
-    "errors", "_version", "budget",  # leaves
+    "errors", "_version", "budget", "cache",  # leaves
     "integrators",  # the method tableaux
     "schema",  # plain, validated data
     "symbolic", "io",  # equations parsed; YAML read and written

@@ -1,7 +1,8 @@
 """Where compiled backends keep their kernels between processes, and how they write them.
 
-The root is ``$BRAINSPEC_CACHE_DIR``, else ``$XDG_CACHE_HOME/brainspec``, else
-``~/.cache/brainspec``; each backend has a folder of its own in it (``numba/``, ``llvm/``). Files
+The root is :func:`brainspec.cache.cache_dir`'s (``$BRAINSPEC_CACHE_DIR``, else
+``$XDG_CACHE_HOME/brainspec``, else ``~/.cache/brainspec``); each backend has a folder of its
+own in it (``numba/``, ``llvm/``). Files
 are written once and atomically (a temporary file renamed), so processes sharing a cache (Dask
 workers) never read half a file.
 
@@ -37,6 +38,8 @@ import tempfile
 import warnings
 from pathlib import Path
 
+from brainspec.cache import cache_dir
+
 __all__ = [
     "MAGIC",
     "DamagedCacheFile",
@@ -59,12 +62,8 @@ class DamagedCacheFile(ValueError):
 
 
 def backend_dir(backend: str) -> Path:
-    """The cache folder of ``backend`` (see the module docstring; not created here)."""
-    root = os.environ.get("BRAINSPEC_CACHE_DIR")
-    if not root:
-        base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-        root = Path(base) / "brainspec"
-    return Path(root) / backend
+    """The cache folder of ``backend`` (:func:`brainspec.cache.cache_dir`; not created here)."""
+    return cache_dir(backend)
 
 
 def write_once(path: Path, data: str | bytes) -> None:

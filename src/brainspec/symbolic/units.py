@@ -58,6 +58,11 @@ _KEEP = (sympy.Abs, sympy.re, sympy.im, sympy.conjugate, sympy.floor, sympy.ceil
 def registry() -> pint.UnitRegistry:
     """The library's one pint registry, built on the first call.
 
+    pint keeps its parsed definitions in the cache folder (:func:`brainspec.cache.cache_dir`
+    ``("pint")``, pint's own ``cache_folder``), which makes a fresh process's registry about
+    eight times cheaper; a cache that cannot be read or written (half written by another
+    process, a read-only folder) gives the registry built without it, the same units.
+
     Examples
     --------
     >>> registry() is registry()
@@ -67,7 +72,12 @@ def registry() -> pint.UnitRegistry:
     """
     import pint
 
-    return pint.UnitRegistry()
+    from brainspec.cache import cache_dir
+
+    try:
+        return pint.UnitRegistry(cache_folder=cache_dir("pint"))
+    except Exception:  # pint's cache raises what its files and folder give it
+        return pint.UnitRegistry()
 
 
 def _pint(text: str) -> pint.Unit | None:
