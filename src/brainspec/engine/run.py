@@ -34,6 +34,7 @@ from functools import partial
 import numpy as np
 
 from brainspec.engine.network import network_arrays
+from brainspec.engine.noise import noise_parameters, noise_seed, swept_noise
 from brainspec.errors import SimulationError, SpecError, did_you_mean
 from brainspec.lower.kernel import KernelSpec
 from brainspec.lower.network import lower_coupling, lower_stimuli
@@ -46,8 +47,6 @@ __all__ = [
     "check_finite",
     "clamp_intervals",
     "make_plan",
-    "noise_parameters",
-    "noise_seed",
     "plan_of",
     "random_start",
     "recorded_states",
@@ -168,7 +167,7 @@ def make_plan(
 
     method = "map" if d.is_discrete else integ.method
     sigma, noise_states, kind, seed = _noise(experiment, prog, (n_nodes, batch))
-    _swept_noise(experiment, prog, sigma, noise_states, overrides)
+    swept_noise(experiment, prog, sigma, noise_states, overrides)
     clamp = clamp_intervals(d, states)
     clock = run_time(experiment)  # durations in time_scale, the run in the model's time
     dt = integ.step_size * clock.factor
@@ -280,38 +279,6 @@ def sweepable_parameters(experiment) -> list[str]:
     return names + list(noise_parameters(experiment))
 
 
-def noise_parameters(experiment) -> dict[str, list[str]]:
-    """The noise intensities a batch may vary, each with the state variables it sets:
-    ``noise.intensity`` (one intensity for every noisy variable) or, for intensities given per
-    variable, ``noise.intensity.<variable>``. Per-node intensities are not swept. Members
-    draw the experiment's noise scaled by their intensity, so a member swept to 0 still draws
-    (its draws times 0) where a single run at intensity 0 would not: it equals that run in
-    distribution, not draw for draw.
-
-    Examples
-    --------
-    >>> from brainspec import Dynamics, SimulationExperiment
-    >>> from brainspec.schema import Noise
-    >>> d = Dynamics(state_variables={"x": {"equation": "-x"}, "y": {"equation": "-y"}})
-    >>> exp = SimulationExperiment(dynamics=d)
-    >>> exp.integration.noise = Noise(intensity=0.1)
-    >>> noise_parameters(exp)
-    {'noise.intensity': ['x', 'y']}
-    >>> exp.integration.noise = Noise(intensity={"y": 0.2})
-    >>> noise_parameters(exp)
-    {'noise.intensity.y': ['y']}
-    """
-    noise = experiment.integration.noise
-    if noise is None:
-        return {}
-    if isinstance(noise.intensity, dict):
-        return {f"noise.intensity.{s}": [s] for s, v in noise.intensity.items()
-                if np.ndim(v) == 0}  # fmt: skip
-    if np.ndim(noise.intensity):
-        return {}
-    return {"noise.intensity": list(noise.targets or experiment.dynamics.state_variables)}
-
-
 def _check_run(plan: RunPlan, keep_nonfinite: bool) -> None:
     """Refuse a run whose trace would not fit the memory budget, before compiling or allocating
     anything: the float64 trace of the recorded states and the times. (The mask of
@@ -395,41 +362,6 @@ def _noise(experiment, prog: Program, shape):
     seed = noise_seed(experiment)
     kind = "multiplicative" if noise.expression else "additive"
     return sigma, noisy, kind, seed
-
-
-def _swept_noise(experiment, prog: Program, sigma, noisy, overrides) -> None:
-    """Set the intensities of :func:`noise_parameters` that ``overrides`` holds per member in
-    ``sigma`` (``(noisy states, nodes, batch)``)."""
-    for name, states in noise_parameters(experiment).items():
-        if name not in overrides:
-            continue
-        rows = [r for r, i in enumerate(noisy) if element(prog.states[i])[0] in states]
-        if not rows:
-            raise SpecError(
-                f"'{name}' is swept, but the experiment's intensity of {', '.join(states)} is 0, "
-                "so the run draws no noise for it",
-                hint="give the noise a nonzero intensity to sweep it from",
-            )
-        sigma[rows] = overrides[name][None, None, :]
-
-
-def noise_seed(experiment) -> int | None:
-    """The run's seed: the experiment's noise seed, or a fresh one (recorded in results) when
-    none is set. Without noise, random initial conditions have one too (``integration.seed``,
-    or a fresh one); otherwise there is none."""
-    integ = experiment.integration
-    noise = integ.noise
-    if noise is None:
-        if integ.initial_conditions != "random":
-            return None
-        if integ.seed is not None:
-            return integ.seed
-        return int(np.random.SeedSequence().entropy % (2**63))
-    if noise.seed is not None:
-        return noise.seed
-    if integ.seed is not None:
-        return integ.seed
-    return int(np.random.SeedSequence().entropy % (2**63))
 
 
 def check_finite(trace: np.ndarray, plan: RunPlan, states, node_labels, first: int = 0) -> None:

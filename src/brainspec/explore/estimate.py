@@ -239,7 +239,8 @@ def _observer(experiment):
 
 
 def _exploration_job(experiment, name: str, backend: str) -> JobEstimate:
-    from brainspec.engine.run import noise_seed, plan_of, recorded_states
+    from brainspec.engine.noise import noise_seed
+    from brainspec.engine.run import plan_of, recorded_states
     from brainspec.explore.execute import (
         DEFAULT_MEMORY_BUDGET,
         _chunk_size,

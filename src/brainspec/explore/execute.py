@@ -337,7 +337,8 @@ def run_exploration(
     ``seed`` is the noise seed when the experiment sets none (the seed its single run drew,
     so that common noise is that run's noise); without either a seed is drawn.
     """
-    from brainspec.engine.run import noise_seed, plan_of, recorded_states
+    from brainspec.engine.noise import noise_seed
+    from brainspec.engine.run import plan_of, recorded_states
     from brainspec.explore.store import ChunkStore
     from brainspec.results import ExplorationResult
 

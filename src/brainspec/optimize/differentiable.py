@@ -415,7 +415,7 @@ def _noise_scale(experiment, plan, names) -> dict:
     """``name -> (rows of the noise increments, the intensity they were drawn with)`` of the
     free noise intensities (:func:`~brainspec.engine.run.noise_parameters`): the draws are
     fixed, so an intensity scales its rows."""
-    from brainspec.engine.run import noise_parameters
+    from brainspec.engine.noise import noise_parameters
     from brainspec.symbolic.modes import element
 
     out = {}

@@ -326,7 +326,7 @@ def run_optimization(
     >>> fit.history.sizes["step"], bool(fit.loss < fit.history["loss"][0])
     (15, True)
     """
-    from brainspec.engine.run import noise_seed
+    from brainspec.engine.noise import noise_seed
 
     optimization = _optimization(experiment, name)
     check(experiment, name)

@@ -145,7 +145,7 @@ def run_adam(experiment, name: str, *, seed: int | None = None, progress: bool |
     """
     import optax
 
-    from brainspec.engine.run import noise_seed
+    from brainspec.engine.noise import noise_seed
     from brainspec.optimize.differentiable import differentiable
     from brainspec.optimize.fit import _optimization, with_values
     from brainspec.optimize.generations import same_noise
