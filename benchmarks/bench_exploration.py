@@ -26,7 +26,8 @@ P = dict(A=3.25, B=22.0, J=135.0, a_1=1.0, a_2=0.8, a_3=0.25, a_4=0.25, a=0.1, b
          nu_max=0.0025, r=0.56, v0=5.52)  # fmt: skip
 
 
-def numpy_sweep():
+def jansen_rit_rhs():
+    """Jansen-Rit's right-hand side for ``(6, MEMBERS)`` states, one ``mu`` per member (numpy)."""
     A, B, J, a_1, a_2, a_3, a_4, a, b, nu_max, r, v0 = P.values()
 
     def sigm(v):
@@ -40,6 +41,11 @@ def numpy_sweep():
             B * b * a_4 * J * sigm(a_3 * J * y[0]) - 2 * b * y[5] - b**2 * y[2],
         ])  # fmt: skip
 
+    return f
+
+
+def numpy_sweep():
+    f = jansen_rit_rhs()
     y = np.zeros((6, MEMBERS))
     lo, hi = np.full((6, MEMBERS), np.inf), np.full((6, MEMBERS), -np.inf)
     for _ in range(STEPS):

@@ -20,7 +20,7 @@ from _timing import best_of, cold_caches, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
-from bench_exploration import DT, MEMBERS, MU, STEPS, P
+from bench_exploration import DT, MEMBERS, MU, STEPS, jansen_rit_rhs
 
 from brainspec import Dynamics, SimulationExperiment
 from brainspec.schema import Exploration, ExplorationAxis
@@ -28,19 +28,7 @@ from brainspec.schema import Exploration, ExplorationAxis
 
 def numpy_traced_sweep() -> np.ndarray:
     """``(steps, 6, members)``: the state after each step, written once."""
-    A, B, J, a_1, a_2, a_3, a_4, a, b, nu_max, r, v0 = P.values()
-
-    def sigm(v):
-        return 2 * nu_max / (1 + np.exp(r * (v0 - v)))
-
-    def f(y):
-        return np.stack([
-            y[3], y[4], y[5],
-            A * a * sigm(y[1] - y[2]) - 2 * a * y[3] - a**2 * y[0],
-            A * a * (MU + a_2 * J * sigm(a_1 * J * y[0])) - 2 * a * y[4] - a**2 * y[1],
-            B * b * a_4 * J * sigm(a_3 * J * y[0]) - 2 * b * y[5] - b**2 * y[2],
-        ])  # fmt: skip
-
+    f = jansen_rit_rhs()
     trace = np.empty((STEPS, 6, MEMBERS))
     y = np.zeros((6, MEMBERS))
     for n in range(STEPS):

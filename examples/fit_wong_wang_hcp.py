@@ -38,7 +38,8 @@ import numpy as np
 from brainspec import SimulationExperiment
 from brainspec.datasets import load
 from brainspec.models import load_model
-from brainspec.optimize import fic, loss
+from brainspec.optimize import fic
+from brainspec.optimize.evaluate import upper_r
 from brainspec.schema import FIC, FreeParameter, Noise, Observation, Optimization, Target
 
 #: the starting global coupling (Linear coupling with a = 1 on the max-normalised SC)
@@ -72,11 +73,6 @@ def wong_wang(network, duration: float, warmup: float) -> SimulationExperiment:
     return exp
 
 
-def correlation(fc, empirical) -> float:
-    """Pearson's r of the upper triangles."""
-    return 1.0 - loss("correlation", np.asarray(fc), np.asarray(empirical))
-
-
 def rates(result) -> np.ndarray:
     """The excitatory rate (Hz) at which each region's mean S_e is at rest: dS_e/dt = 0 gives
     H_e = S_e / (tau_e gamma_e (1 - S_e)); under noise, the rate its mean S_e stands for."""
@@ -86,7 +82,7 @@ def rates(result) -> np.ndarray:
 
 
 def describe(name: str, result, empirical) -> float:
-    r = correlation(result.observations["fc"].data.values, empirical)
+    r = upper_r(result.observations["fc"].data.values, empirical)
     h = rates(result)
     print(f"{name:<44} FC r = {r:5.3f}   rates {np.median(h):5.2f} Hz "
           f"(median; {h.min():.2f} to {h.max():.2f})")  # fmt: skip

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from brainspec.optimize.evaluate import upper_r
 from brainspec.plot.observations import plot_matrix
 
 __all__ = ["plot_optimization"]
@@ -68,12 +69,6 @@ def plot_optimization(result, *, figsize=None):
         values = fitted.squeeze()
         labels = [str(v) for v in values["node"].values] if "node" in values.coords else None
         plot_matrix(data, axes[0, 1 + 2 * i], title=f"target {key}: data", labels=labels)
-        r = _correlation(values.values, data)
+        r = upper_r(values.values, data)
         plot_matrix(values, axes[0, 2 + 2 * i], title=f"best fit (r = {r:.2f})")
     return fig
-
-
-def _correlation(simulated, data) -> float:
-    """Pearson's r of the upper triangles of two matrices."""
-    upper = np.triu_indices(len(data), 1)
-    return float(np.corrcoef(np.asarray(simulated)[upper], data[upper])[0, 1])
