@@ -345,3 +345,18 @@ def test_chunks_count_the_delay_history():
     assert with_delays * (10**4 + 1) * 4 * 8 <= 2**20
     undelayed = network(n=4, length=0.0, duration=5.0)
     assert execute._chunk_size(exploration, undelayed, 2**20) > 100 * with_delays
+
+
+def test_a_long_sweep_is_cut_so_that_the_progress_bar_moves(monkeypatch, caplog):
+    monkeypatch.setenv("BRAINSPEC_NUM_THREADS", "1")
+    monkeypatch.setattr(execute, "CHUNK_UPDATES", 64 * 1000)  # a block's 1000 steps x 1 state
+    exp = sweep()  # 200 members, traces written into the result's buffer
+    with caplog.at_level("INFO", logger="brainspec.explore.execute"):
+        cut = execute.run_exploration(exp, "e", backend="numpy")
+    assert any("in 4 chunks of up to 64" in r.getMessage() for r in caplog.records)
+    exp.explorations["e"].chunk_size = 200
+    whole = execute.run_exploration(exp, "e", backend="numpy")
+    np.testing.assert_array_equal(cut.data.values, whole.data.values)
+    monkeypatch.setattr(execute, "CHUNK_UPDATES", 10.0)  # never less than a block a chunk
+    fresh = sweep()
+    assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30) == 64

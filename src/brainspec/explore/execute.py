@@ -72,6 +72,11 @@ DEFAULT_MEMORY_BUDGET = 256 * 2**20
 #: seconds on a core of the compiled backends
 NETWORK_CHUNK_READS = 4e9
 
+#: state updates (steps x states x nodes per member) of one chunk of a sweep without a
+#: coupled network: a few seconds on a core of the compiled backends (a Jansen-Rit member
+#: updates about 3e8 states a second)
+CHUNK_UPDATES = 1e9
+
 #: times Dask runs a chunk's task again after it raised, before its members count as lost (a
 #: worker that dies is retried by Dask itself, ``distributed.scheduler.allowed-failures`` times)
 TASK_RETRIES = 1
@@ -250,7 +255,9 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
     (``dominant_frequency``, adaptive solvers, raw observations) and, in a network with delays,
     its delay history and delays. A coupled network's chunk holds whole blocks of members for
     the local threads (:data:`~brainspec.backends.loops.NETWORK_BLOCK` each), and no more
-    than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves."""
+    than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves;
+    so does any other sweep's (blocks of :data:`~brainspec.backends.loops.BLOCK` members,
+    :data:`CHUNK_UPDATES`)."""
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
@@ -271,7 +278,8 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
     elif not in_buffer:
         rows += -(-steps // exploration.subsample)
     n_nodes = net.number_of_nodes
-    numbers = rows * len(per_mode(d.state_variables, d.number_of_modes)) * n_nodes
+    n_states = len(per_mode(d.state_variables, d.number_of_modes))
+    numbers = rows * n_states * n_nodes
     lengths = edges(net).lengths
     if experiment.coupling is not None and net.has_lengths and lengths.size:
         swept = [a.values() for a in exploration.axes if a.target == "network.conduction_speed"]
@@ -282,16 +290,17 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
                 lengths, speed, dt, n_history, n_nodes, interpolate=net.delays == "interpolate"
             )[1]
     size = int(max(1, min(memory_budget, memory_limit()) // (max(numbers, 1) * 8)))
-    if experiment.coupling is None or not lengths.size:
-        return size
-    from brainspec.backends.loops import NETWORK_BLOCK
+    from brainspec.backends.loops import BLOCK, NETWORK_BLOCK
     from brainspec.backends.members import worker_threads
 
-    # a network: a block of members for every local thread, more while a chunk stays short
-    # (its members' edge reads under NETWORK_CHUNK_READS) so that the progress bar moves
-    blocks = NETWORK_BLOCK * worker_threads()
-    more = int(NETWORK_CHUNK_READS // (steps * (lengths.size + n_nodes))) // blocks * blocks
-    return min(size, max(blocks, more))
+    # a block of members for every local thread, more while a chunk stays short (its
+    # members' work under a few seconds) so that the progress bar moves
+    if experiment.coupling is None or not lengths.size:
+        blocks, work = BLOCK * worker_threads(), CHUNK_UPDATES / (steps * n_states * n_nodes)
+    else:
+        blocks = NETWORK_BLOCK * worker_threads()
+        work = NETWORK_CHUNK_READS / (steps * (lengths.size + n_nodes))
+    return min(size, max(blocks, int(work) // blocks * blocks))
 
 
 def _busy_workers(client, n_members: int) -> int:
