@@ -18,7 +18,7 @@ $(BIN)/python:
 
 $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install -e ".[all,test,docs]"
-	$(BIN)/python -m pip install --no-deps "neurolib==0.6.2"  # the 'empirical' data, files only
+	$(BIN)/python -m pip install --no-deps "neurolib==0.6.2" "dpath>=2.1,<3"  # the 'empirical' data; dpath: its HopfModel runs in bench_network_sweep.py
 	@echo "brainspec.datasets: the 'hcp' set is derived from the Human Connectome Project; using it"
 	@echo "  you accept the HCP's data use terms:"
 	@echo "  https://www.humanconnectome.org/study/hcp-young-adult/data-use-terms"

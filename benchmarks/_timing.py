@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 
 def fresh_process(code: str, repeat: int = 5) -> float:
@@ -57,3 +59,46 @@ def cold_caches():
     llvm._CACHE.clear()
     for name in [m for m in sys.modules if m.startswith("brainspec_numba_")]:
         del sys.modules[name]
+
+
+#: a fresh process's first run: what it imports and sets up is not part of the run (the
+#: backend's module, xarray's first array, pint's registry from its warm cache), the parse,
+#: lowering and compile are (into an empty kernel cache)
+_FIRST_RUN = """
+import os, sys, time
+sys.path.insert(0, {folder!r})
+import numpy, xarray
+import {module} as bench
+os.environ["BRAINSPEC_CACHE_DIR"] = {cache!r}
+import brainspec.backends.{library}
+from brainspec.symbolic.units import registry
+registry()
+xarray.DataArray(numpy.zeros(1))
+experiment = bench.{factory}()
+start = time.perf_counter()
+experiment.run({backend!r})
+print(time.perf_counter() - start)
+"""
+
+
+def first_run(module: str, factory: str, backend: str, repeat: int = 3) -> float:
+    """Best wall time (s) of ``module.factory()``'s first run on ``backend`` in a fresh process
+    with empty kernel caches: the parse, lowering, compile and run of a user's first
+    ``experiment.run()`` after the imports (not counted, nor is building pint's registry,
+    whose parsed definitions a user's cache keeps from any earlier process)."""
+    pint_cache = Path(tempfile.mkdtemp(prefix="brainspec-bench-pint-"))
+    subprocess.run([sys.executable, "-c", "from brainspec.symbolic.units import registry\n"
+                    "registry()"], check=True,
+                   env=dict(os.environ, BRAINSPEC_CACHE_DIR=str(pint_cache)))  # fmt: skip
+    library = "llvm" if backend == "auto" else backend
+    best = float("inf")
+    for _ in range(repeat):
+        cache = tempfile.mkdtemp(prefix="brainspec-bench-")
+        shutil.copytree(pint_cache / "pint", Path(cache) / "pint")
+        code = _FIRST_RUN.format(folder=str(Path(__file__).parent), module=module,
+                                 cache=cache, library=library, factory=factory,
+                                 backend=backend)  # fmt: skip
+        out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                             text=True).stdout  # fmt: skip
+        best = min(best, float(out.split()[-1]))
+    return best

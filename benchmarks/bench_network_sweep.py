@@ -1,23 +1,41 @@
 """Network sweeps in blocks of members (issue 18): a 16-member sweep of the global coupling on
 the 80-region HCP connectome with delays, against 16 single runs of the same job in this
 process. Target: at most 0.3x the 16 single runs on 2 cores, and at most a quarter of
-neurolib's time for its own job.
+neurolib's time for its own job, neurolib run here as the baseline.
 
 - The issue's job: SupHopf (``x`` and ``y`` coupled: two sums per edge), linear coupling,
   conduction speed 3 mm/ms (delays up to 83 ms: 829 steps of history), dt 0.1 ms, ``DURATION``
   ms; on llvm and numba, keeping reductions (``mean``) and keeping traces. ``before`` is the
   same sweep run one member at a time (the member driver, as before the block driver).
-- neurolib's job: its Hopf network (Euler, diffusive coupling ``K sum_j C_ij (x_j(t - D_ij) -
-  x_i)``, a = 0.25, w = 0.2, 20 mm/ms) written as a brainspec model, 10 s at dt 0.1 ms, 16
-  couplings, on llvm. neurolib cannot run here (installed without its dependencies), so the
-  baseline is the issue's published time for its 16 runs, 24.0 s on the issue's machine: that
-  ratio compares two machines, the others are measured in this process.
+- neurolib's job: 16 runs of its ``HopfModel`` (neurolib 0.6.2, a numba loop: Euler, diffusive
+  coupling ``K_gl sum_j Cmat_ij (x_j(t - D_ij) - x_i)``, a = 0.25, w = 0.2, 20 mm/ms, dt
+  0.1 ms, ``NEUROLIB_DURATION`` ms: 10 s), one per value of ``K_gl`` in ``COUPLINGS``, on
+  brainspec's own HCP connectome (its weights as ``Cmat``, its tract lengths in mm as
+  ``Dmat``), against the same job written as a brainspec model and run as one 16-member
+  sweep on llvm. neurolib's first run compiles its loop and is not timed. Its time is the
+  16 runs one after the other, each taking the mean of its ``x`` trace (the sweep keeps that
+  mean); "one run" is the fastest of them, against brainspec's one run (best of 2).
 
-Times are best-of-N wall clock; other jobs share the machine, so the ratios are the numbers to
-read. Beside each wall-clock ratio, the ratio of CPU time (both threads of the sweep), which a
-loaded machine disturbs less: on two free cores the sweep's wall time is about half its CPU
-time, so half the CPU ratio is what the target reads on such a machine.
+Both programs run the same equations from the same state. neurolib takes ``Cmat`` as given
+(diagonal zeroed; its docstring says normalised, its code does not), rounds delays to
+``around(length / signalV / dt)`` steps as brainspec does (``rint``), holds the history before
+t = 0 constant at the initial state (``xs_init`` of one column, repeated over the longest
+delay) as brainspec does for ``initial_value`` starts, and has no noise by default
+(``sigma_ou = 0``; it still draws its normals each run, which is part of its time). Its random
+start is one uniform draw in +-0.5 per node; brainspec's ``initial_conditions: random`` would
+draw every row of the history anew, so the benchmark draws the start once (seeded) and gives
+it to both: neurolib as ``xs_init``/``ys_init``, brainspec as per-node ``initial_value``.
+Before timing, the ``x`` traces of one run of each at the largest coupling are compared over
+the whole duration, and after it the sweep's member means against neurolib's 16 runs: both
+max abs differences are printed (round-off, ~1e-14; the sums run in another order).
 
+Times are best-of-N wall clock (neurolib's 16 runs: once); other jobs share the machine, so
+the ratios are the numbers to read. Beside each wall-clock ratio, the ratio of CPU time (both
+threads of the sweep; neurolib's loop runs on one), which a loaded machine disturbs less: on
+two free cores the sweep's wall time is about half its CPU time, so half the CPU ratio is what
+the target reads on such a machine.
+
+Needs neurolib and dpath (``make`` installs both: neurolib without its other dependencies).
 ``python benchmarks/bench_network_sweep.py [DURATION_MS [NEUROLIB_DURATION_MS]]``.
 """
 
@@ -42,8 +60,7 @@ DT = 0.1
 DURATION = float(sys.argv[1]) if len(sys.argv) > 1 else 2000.0
 NEUROLIB_DURATION = float(sys.argv[2]) if len(sys.argv) > 2 else 1e4  # its job: 10 s
 COUPLINGS = np.linspace(0.0, 0.05, 16)
-NEUROLIB_PUBLISHED_S = 24.0  # the issue: neurolib's 16 Hopf runs of 10 s at dt 0.1 ms
-NEUROLIB_SINGLE_S = 1.41  # and one of them
+SPEED = 20.0  # mm/ms, neurolib's signalV
 
 
 def suphopf(hcp):
@@ -56,13 +73,20 @@ def suphopf(hcp):
     return exp
 
 
-def neurolib_hopf(hcp):
-    """neurolib's Hopf network (its default parameters), Euler, x sent along the edges."""
+def start(n: int) -> np.ndarray:
+    """``(2, n)``: neurolib's kind of random start (``x`` and ``y`` uniform in +-0.5 per node),
+    drawn once for both programs."""
+    return np.random.default_rng(0).uniform(-0.5, 0.5, (2, n))
+
+
+def neurolib_hopf(hcp, x0):
+    """neurolib's Hopf network (its default parameters), Euler, x sent along the edges, from
+    the state ``x0`` (its history before t = 0: that state)."""
     d = Dynamics(
         state_variables={
             "x": {"equation": "(a - x**2 - y**2)*x - w*y + c", "coupling_variable": True,
-                  "domain": {"lo": -0.5, "hi": 0.5}},
-            "y": {"equation": "(a - x**2 - y**2)*y + w*x", "domain": {"lo": -0.5, "hi": 0.5}},
+                  "initial_value": x0[0].tolist()},
+            "y": {"equation": "(a - x**2 - y**2)*y + w*x", "initial_value": x0[1].tolist()},
         },
         parameters={"a": {"value": 0.25}, "w": {"value": 0.2}},
         coupling_inputs={"c": {}},
@@ -71,11 +95,36 @@ def neurolib_hopf(hcp):
                         parameters={"K": {"value": 0.6}})  # fmt: skip
     exp = SimulationExperiment(dynamics=d, network=hcp.network.model_copy(deep=True),
                                coupling=coupling)  # fmt: skip
-    exp.network.parameters["conduction_speed"].value = 20.0
+    exp.network.parameters["conduction_speed"].value = SPEED
     integ = exp.integration
     integ.method, integ.step_size, integ.duration = "Euler", DT, NEUROLIB_DURATION
-    integ.initial_conditions, integ.seed = "random", 0  # as neurolib: uniform in +-0.5
     return exp
+
+
+def neurolib_model(hcp, x0):
+    """neurolib's own ``HopfModel`` on the same connectome, from the same state, no noise."""
+    from neurolib.models.hopf import HopfModel
+
+    net = hcp.network
+    model = HopfModel(Cmat=net.weight_matrix(), Dmat=net.length_matrix())
+    model.params.update(dt=DT, duration=NEUROLIB_DURATION, signalV=SPEED, sigma_ou=0.0,
+                        xs_init=x0[0][:, None], ys_init=x0[1][:, None])  # fmt: skip
+    return model
+
+
+def neurolib_runs(model):
+    """neurolib's 16 runs one after the other: (wall, CPU, fastest run) in s and the mean of
+    ``x`` per run and node."""
+    means, times = [], []
+    start_wall, start_cpu = time.perf_counter(), time.process_time()
+    for value in COUPLINGS:
+        begin = time.perf_counter()
+        model.params.K_gl = float(value)
+        model.run()
+        means.append(model.x.mean(axis=1))
+        times.append(time.perf_counter() - begin)
+    wall, cpu = time.perf_counter() - start_wall, time.process_time() - start_cpu
+    return wall, cpu, min(times), np.array(means)
 
 
 def singles(exp, parameter, backend):
@@ -89,7 +138,7 @@ def singles(exp, parameter, backend):
 
 def sweep(exp, parameter, backend, keep, one_by_one=False):
     """Exploration ``g`` of the 16 couplings, to run alone (the experiment keeps it only
-    while it runs: its single runs stay single)."""
+    while it runs: its single runs stay single); the run returns its result."""
     axis = ExplorationAxis(parameter=f"coupling.{parameter}", explored_values=COUPLINGS.tolist())
 
     def run():
@@ -98,7 +147,7 @@ def sweep(exp, parameter, backend, keep, one_by_one=False):
             members._shared_column = lambda values: None
         exp.explorations["g"] = Exploration(space=axis, keep=keep)
         try:
-            run_exploration(exp, "g", backend=backend, progress=False)
+            return run_exploration(exp, "g", backend=backend, progress=False)
         finally:
             members._shared_column = shared
             exp.explorations.clear()
@@ -117,6 +166,34 @@ def best_times(fn, repeat: int) -> tuple[float, float]:
     return wall, cpu
 
 
+def against_neurolib(hcp) -> None:
+    """neurolib's 16 runs and brainspec's 16-member sweep of the same job, checked equal first."""
+    x0 = start(hcp.network.number_of_nodes)
+    model, exp = neurolib_model(hcp, x0), neurolib_hopf(hcp, x0)
+    strongest = float(COUPLINGS[-1])
+    model.params.K_gl = exp.coupling.parameters["K"].value = strongest
+    model.run()  # compiles neurolib's loop (numba): not timed
+    x = exp.run("llvm").integration.data.sel(variable="x").transpose("node", "time").values
+    print(f"neurolib's Hopf job, {NEUROLIB_DURATION / 1e3:g} s, 20 mm/ms: x of one neurolib run "
+          f"and one brainspec run (llvm) at K = {strongest:g} from the same state, max |diff| "
+          f"{np.abs(x - model.x).max():.1e} over {x.size} values (max |x| "
+          f"{np.abs(model.x).max():.2f})")  # fmt: skip
+    del x
+    base, base_cpu, base_one, base_means = neurolib_runs(model)
+    means = sweep(exp, "K", "llvm", ["mean"])().data.sel(reduction="mean", variable="x").values
+    one = best_of(lambda: exp.run("llvm"), repeat=2)
+    ours, ours_cpu = best_times(sweep(exp, "K", "llvm", ["mean"]), repeat=2)
+    ratio = ours / base
+    print(f"  the sweep's mean x per member and node against neurolib's 16 runs: max |diff| "
+          f"{np.abs(means - base_means).max():.1e}")  # fmt: skip
+    print(f"  one run: neurolib {base_one:.2f} s (fastest of its 16), brainspec llvm {one:.2f} s "
+          f"= {one / base_one:.2f}x")  # fmt: skip
+    print(f"  16 couplings: neurolib 16 runs {base:.2f} s (CPU {base_cpu:.2f} s); brainspec "
+          f"16-member sweep {ours:.2f} s (CPU {ours_cpu:.2f} s) = {ratio:.2f}x (target <= 0.25: "
+          f"{'ok' if ratio <= 0.25 else 'MISSED'}; CPU {ours_cpu / base_cpu:.2f}x), "
+          f"{ours / (16 * one):.2f}x 16 brainspec single runs")  # fmt: skip
+
+
 def main() -> None:
     hcp = datasets.load("hcp")
     print(f"16-member coupling sweeps, HCP 80 regions with delays, dt {DT} ms; threads "
@@ -133,17 +210,7 @@ def main() -> None:
                   f"sweep {after:.2f} s = {after / base:.2f}x (target <= 0.3; CPU "
                   f"{after_cpu / base_cpu:.2f}x), before {before:.2f} s = {before / base:.2f}x "
                   f"(CPU {before_cpu / base_cpu:.2f}x)")  # fmt: skip
-    exp = neurolib_hopf(hcp)
-    exp.run("llvm")
-    sweep(exp, "K", "llvm", ["mean"])()
-    one = best_of(lambda: exp.run("llvm"), repeat=2)
-    ours, ours_cpu = best_times(sweep(exp, "K", "llvm", ["mean"]), repeat=2)
-    print(f"neurolib's Hopf job, {NEUROLIB_DURATION / 1e3:g} s, llvm: one run {one:.2f} s "
-          f"(neurolib published {NEUROLIB_SINGLE_S} s); 16-member sweep {ours:.2f} s "
-          f"(CPU {ours_cpu:.2f} s) = "
-          f"{ours / (16 * one):.2f}x 16 single runs; against neurolib's published "
-          f"{NEUROLIB_PUBLISHED_S} s: "
-          f"{ours / NEUROLIB_PUBLISHED_S:.2f}x (target <= 0.25; two machines)")  # fmt: skip
+    against_neurolib(hcp)
 
 
 if __name__ == "__main__":

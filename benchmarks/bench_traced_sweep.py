@@ -4,7 +4,9 @@ member's trace kept (480 MB).
 Baseline, in this process: a vectorised numpy Heun of the same arithmetic (all members at once,
 a Python loop over steps) that writes its trace into one preallocated array. Targets (issue 18):
 brainspec's first run (compile included) at most 0.5 and a repeated run at most 0.15 of the
-numpy time, i.e. within about twice the time it takes to write the trace to memory. Also
+numpy time, i.e. within about twice the time it takes to write the trace to memory. A first
+run is timed in a fresh process (:func:`_timing.first_run`: after the imports, with empty
+kernel caches, compile included), so that none pays another backend's set-up. Also
 printed: the time of writing the trace once (``np.empty`` filled row by row), the floor of any
 run that keeps it.
 """
@@ -13,10 +15,9 @@ from __future__ import annotations
 
 import os
 import tempfile
-import time
 
 import numpy as np
-from _timing import best_of, cold_caches, report
+from _timing import best_of, cold_caches, first_run, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
@@ -69,11 +70,11 @@ if __name__ == "__main__":
     floor = best_of(write_once, repeat=2)
     print(f"writing the 480 MB trace once: {floor * 1e3:.1f} ms ({floor / baseline:.2f} of numpy)")
     for backend in ("auto", "llvm", "numba"):
-        cold_caches()  # a backend's first run pays its one-off initialisation (numba's: 0.5 s)
+        # each first run in a fresh process, so that none pays another's one-off set-up
+        first = first_run("bench_traced_sweep", "jr_traced_sweep", backend)
+        cold_caches()
         exp = jr_traced_sweep()
-        start = time.perf_counter()
         data = exp.run(backend).explorations["mu"].data
-        first = time.perf_counter() - start
         got = data.transpose("time", "variable", "mu").values
         np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-9)
         del data, got

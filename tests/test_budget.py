@@ -360,3 +360,5 @@ def test_a_long_sweep_is_cut_so_that_the_progress_bar_moves(monkeypatch, caplog)
     monkeypatch.setattr(execute, "CHUNK_UPDATES", 10.0)  # never less than a block a chunk
     fresh = sweep()
     assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30) == 64
+    # on jax a chunk is one traced call (a new size compiles again): only memory cuts it
+    assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30, backend="jax") > 200

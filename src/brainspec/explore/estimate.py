@@ -257,10 +257,10 @@ def _exploration_job(experiment, name: str, backend: str) -> JobEstimate:
     one.recorded = recorded_states(experiment.dynamics, one.kernel.program.states)
     shape = kept_shape(exploration, one)
     traces = exploration.keeps_trace  # written into the result's buffer (a local sweep)
-    size = _chunk_size(exploration, experiment, DEFAULT_MEMORY_BUDGET, in_buffer=traces)
+    chosen = _one_backend(experiment, one, members.size, backend)
+    size = _chunk_size(exploration, experiment, DEFAULT_MEMORY_BUDGET, traces, chosen)
     size = min(size, members.size)
     chunks = -(-members.size // size)
-    chosen = _one_backend(experiment, one, members.size, backend)
     index = np.arange(size)
     chunk = plan_of(
         experiment,

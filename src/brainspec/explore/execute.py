@@ -247,7 +247,9 @@ def _run_chunk_task(experiment_yaml: str, name: str, start: int, stop: int, back
     return run_chunk(experiment, name, start, stop, backend, seed)
 
 
-def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = False) -> int:
+def _chunk_size(
+    exploration, experiment, memory_budget: int, in_buffer: bool = False, backend="llvm"
+) -> int:
     """Members per chunk: as many as fit ``memory_budget`` bytes (and never more than the
     memory budget of :mod:`brainspec.budget`) of what a member holds while its chunk runs: its
     kept rows (a few running statistics for reductions; none ``in_buffer``, where a local sweep
@@ -257,7 +259,9 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
     the local threads (:data:`~brainspec.backends.loops.NETWORK_BLOCK` each), and no more
     than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves;
     so does any other sweep's (blocks of :data:`~brainspec.backends.loops.BLOCK` members,
-    :data:`CHUNK_UPDATES`)."""
+    :data:`CHUNK_UPDATES`). On jax (``backend``) a chunk is one traced call, its members
+    side by side on the device, and each new chunk size compiles again: there only the
+    memory budget cuts (``backend``: a name or a backend object)."""
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
@@ -290,6 +294,8 @@ def _chunk_size(exploration, experiment, memory_budget: int, in_buffer: bool = F
                 lengths, speed, dt, n_history, n_nodes, interpolate=net.delays == "interpolate"
             )[1]
     size = int(max(1, min(memory_budget, memory_limit()) // (max(numbers, 1) * 8)))
+    if (backend if isinstance(backend, str) else getattr(backend, "NAME", "")).lower() == "jax":
+        return size
     from brainspec.backends.loops import BLOCK, NETWORK_BLOCK
     from brainspec.backends.members import worker_threads
 
@@ -361,12 +367,11 @@ def run_exploration(
         traces = exploration.keeps_trace
         check_kept(exploration, shape, members.size, copies=1 if traces else 2)
         buffer = np.empty((*shape, members.size)) if traces else None
-    size = _chunk_size(
-        exploration, experiment, memory_budget, buffer is not None and client is None
-    )
+    backend = _one_backend(experiment, plan, members.size, backend)
+    in_buffer = buffer is not None and client is None
+    size = _chunk_size(exploration, experiment, memory_budget, in_buffer, backend)
     if client is not None and store is None and exploration.chunk_size is None:
         size = min(size, _busy_workers(client, members.size))
-    backend = _one_backend(experiment, plan, members.size, backend)
     sink = ChunkStore.open(store, experiment, name, members.size, size, shape) if store else None
     with sink if sink is not None else contextlib.nullcontext():
         integ = experiment.integration
