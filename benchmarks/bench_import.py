@@ -7,9 +7,12 @@
    mass sweep, the damped spring) against the bare import of numpy, sympy, xarray and pyplot, and
    inside that fresh process the spring's Markdown render and its first run.
    Target (issue 18): at most 2x the bare import; the render and the first run each under 0.1 s.
-   Measured twice: as installed, and with dask hidden. Wherever dask is installed, pint.compat
-   imports dask.base, and xarray imports dask.array (and with it scipy.sparse and scipy.fft) on
-   its first DataArray; brainspec itself imports neither.
+   Measured three times: as installed; with dask hidden; and with the libraries' own one-off
+   set-up done first (pint's import and registry, xarray's first DataArray), which leaves
+   brainspec's own share of the render and the first run. Wherever dask is installed,
+   pint.compat imports dask.base, and xarray imports dask.array (and with it scipy.sparse and
+   scipy.fft) on its first DataArray; brainspec itself imports neither, and does not hide dask
+   from them (that would change those libraries for the user's whole process).
 """
 
 import os
@@ -99,6 +102,11 @@ def cpu_seconds(code: str, env: dict | None = None) -> tuple[float, str]:
 
 #: run first, it hides dask: what pint's and xarray's imports of dask (present) cost
 NO_DASK = "import sys\nsys.modules['dask'] = None\n"
+#: run first: the one-off set-up of pint (its registry) and xarray (its first array)
+LIBRARIES_SET_UP = (
+    "import numpy, xarray\nxarray.DataArray(numpy.zeros(1))\n"
+    "from brainspec.symbolic.units import registry\nregistry()\n"
+)
 
 
 def notebook(repeat: int = 5, prefix: str = "") -> tuple[float, float, float, float]:
@@ -122,7 +130,9 @@ if __name__ == "__main__":
     empty = fresh_process("pass")
     print(f"(an empty interpreter starts in {empty * 1e3:.1f} ms)")
 
-    for label, prefix in [("", ""), (", dask hidden", NO_DASK)]:
+    variants = [("", ""), (", dask hidden", NO_DASK),
+                (", pint and xarray set up first", LIBRARIES_SET_UP)]  # fmt: skip
+    for label, prefix in variants:
         bare, whole, render, first = notebook(prefix=prefix)
         name = f"workshop spring cells vs import numpy+sympy+xarray+pyplot (CPU time{label})"
         report(name, whole, bare, 2.0)

@@ -27,7 +27,8 @@ draw every row of the history anew, so the benchmark draws the start once (seede
 it to both: neurolib as ``xs_init``/``ys_init``, brainspec as per-node ``initial_value``.
 Before timing, the ``x`` traces of one run of each at the largest coupling are compared over
 the whole duration, and after it the sweep's member means against neurolib's 16 runs: both
-max abs differences are printed (round-off, ~1e-14; the sums run in another order).
+max abs differences are printed. They are round-off (the sums run in another order), which
+grows along the orbits: x within 4e-14 after 2 s, 1.2e-11 after 10 s; the means within 2e-14.
 
 Times are best-of-N wall clock (neurolib's 16 runs: once); other jobs share the machine, so
 the ratios are the numbers to read. Beside each wall-clock ratio, the ratio of CPU time (both

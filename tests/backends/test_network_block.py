@@ -200,3 +200,23 @@ def test_the_blocks_split_over_threads_give_the_same_numbers(monkeypatch):
     np.testing.assert_array_equal(
         threaded, members.simulate_network(plan, llvm.compile_kernel(plan.kernel))
     )
+
+
+def test_numba_compiles_the_network_block_driver_with_the_slp_vectoriser():
+    numba = pytest.importorskip("numba")
+    from brainspec.backends.numba import _with_slp
+
+    def pairs(x, y, out):  # straight-line arithmetic on neighbours: only SLP makes it vectors
+        a0, a1 = x[0] * y[0] + 1.0, x[1] * y[1] + 1.0
+        a2, a3 = x[2] * y[2] + 1.0, x[3] * y[3] + 1.0
+        out[0], out[1], out[2], out[3] = a0, a1, a2, a3
+
+    x, y, with_slp, without = np.arange(4.0), np.arange(4.0, 8.0), np.zeros(4), np.zeros(4)
+    vectorised, plain = numba.njit(pairs), numba.njit(pairs)
+    _with_slp(vectorised)(x, y, with_slp)
+    plain(x, y, without)
+    np.testing.assert_array_equal(with_slp, x * y + 1.0)
+    np.testing.assert_array_equal(without, with_slp)
+    assert re.search(r"<[24] x double>", next(iter(vectorised.inspect_llvm().values())))
+    assert not re.search(r"x double>", next(iter(plain.inspect_llvm().values())))
+    assert numba.core.config.SLP_VECTORIZE == 0  # numba's own setting is left as it was

@@ -46,6 +46,7 @@ import hashlib
 import logging
 import math
 import sys
+import threading
 import types as pytypes
 from pathlib import Path
 
@@ -287,6 +288,32 @@ def _execute(name: str, text: str, filename: str, register: bool) -> dict:
 
 
 _CACHE: dict[str, dict] = {}
+_SLP_LOCK = threading.Lock()
+
+
+def _with_slp(dispatcher):
+    """``dispatcher``, compiled (or loaded from numba's cache) on its first call with LLVM's
+    SLP vectoriser on, for this function only.
+
+    numba leaves SLP off by default since it met miscompilations (numba PR #8852); the llvm
+    backend keeps it on for every driver. A network block's members sit side by side in
+    ``<NETWORK_BLOCK x double>`` rows whose straight-line arithmetic only SLP turns into
+    vector instructions: with it a 16-member coupling sweep on 80 delayed regions takes 0.13x
+    of 16 single runs instead of 0.40x. Its numbers are tested equal to the member driver's.
+    """
+
+    def call(*args):
+        if not dispatcher.signatures:
+            with _SLP_LOCK:  # one thread compiles; the flag is numba's, read while it compiles
+                if not dispatcher.signatures:
+                    saved, numba.core.config.SLP_VECTORIZE = numba.core.config.SLP_VECTORIZE, 1
+                    try:
+                        dispatcher.compile(tuple(numba.typeof(a) for a in args))
+                    finally:
+                        numba.core.config.SLP_VECTORIZE = saved
+        return dispatcher(*args)
+
+    return call
 
 
 def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
@@ -301,7 +328,10 @@ def compile_kernel(kernel: KernelSpec, statistics=STATISTICS) -> dict:
         scope = dict(_load(render_source(kernel, statistics)))
         for entry, driver in ENTRY_POINTS.items():
             if f"_{driver}" in scope:
-                scope[entry] = members_.entry_point(entry, scope[f"_{driver}"], _threads)
+                function = scope[f"_{driver}"]
+                if driver == "integrate_network_block":
+                    function = _with_slp(function)
+                scope[entry] = members_.entry_point(entry, function, _threads)
         _CACHE[key] = scope
     return _CACHE[key]
 
