@@ -7,6 +7,10 @@ Files are read as UTF-8 (a byte-order mark is allowed); other encodings, folders
 files and values that cannot be read (integers of thousands of digits, impossible dates) are
 refused with a :class:`~brainspec.SpecError` naming the file, the line and the field.
 
+Long lists of numbers (a sparse connectome's edge columns) take a fast path both ways: plain
+decimal numbers are tagged, read and written without PyYAML's per-scalar Python code, giving the
+same data and the same text, and numbers in a list get a line entry only where the line changes.
+
 Examples
 --------
 >>> data, lines = load_yaml("a: 1\\nb:\\n  c: 1e-3\\n")
@@ -53,6 +57,19 @@ _SCALAR_TAGS = {
     f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "timestamp")
 }
 _INT_TAG = "tag:yaml.org,2002:int"
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+_NUMBER_TAGS = {_INT_TAG, _FLOAT_TAG}
+
+#: a plain decimal integer (no leading zero: YAML 1.1 reads ``012`` as octal; at most 18 digits,
+#: so it always fits) or a decimal float with a point or an exponent (no ``_``, no base 60):
+#: PyYAML's resolvers give these the int and float tags, and ``int()``/``float()`` their values
+_DECIMAL = re.compile(r"[-+]?(?:(0|[1-9][0-9]{0,17})|[0-9]+(?:\.[0-9]*)?(?:[eE][-+]?[0-9]+)?)")
+
+#: a number in a list gets its own line entry at least every this many elements (see _line_of)
+_LINE_STEP = 64
+
+#: the float reprs without a point, as ``SafeRepresenter.represent_float`` writes them
+_SPECIAL_FLOATS = {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}
 
 #: the largest float is just below 2**1024, about 1.8e308
 _FLOAT_BITS, _FLOAT_DIGITS = 1024, 309
@@ -63,22 +80,58 @@ _KINDS = {"int": "an integer", "float": "a number", "bool": "true or false", "ti
 _UTF8_HINT = "save the file as UTF-8 (in most editors: Save As..., encoding UTF-8)"
 
 
-class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+class _DecimalResolver:
+    """Tags plain decimal numbers (:data:`_DECIMAL`) at once, with the tag PyYAML's resolvers
+    give them; every other scalar goes through those resolvers."""
+
+    def resolve(self, kind, value, implicit):
+        if kind is yaml.ScalarNode and implicit[0]:
+            match = _DECIMAL.fullmatch(value)
+            if match:
+                return _INT_TAG if match.lastindex else _FLOAT_TAG
+        return super().resolve(kind, value, implicit)
+
+
+class _Loader(_DecimalResolver, getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
     """The safe loader (libyaml's when present) reading ``1e-3`` as a float.
 
     Aliases are refused while the node graph is walked: an alias is a node met twice.
     """
 
 
-class Dumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):
+class Dumper(_DecimalResolver, getattr(yaml, "CSafeDumper", yaml.SafeDumper)):
     """SafeDumper that reads scalars as :class:`_Loader` does, so it quotes ``'1e-3'`` strings,
-    and writes lists of numbers (matrix rows, values per node) on one line."""
+    and writes lists of numbers (matrix rows, values per node) on one line.
+
+    >>> print(yaml.dump({"w": [1, -0.0, 1e22, float("inf")], "s": "1e-3"}, Dumper=Dumper), end="")
+    w: [1, -0.0, 1.0e+22, .inf]
+    s: '1e-3'
+    """
 
     def represent_list(self, data):
+        if data and {*map(type, data)} <= {int, float}:
+            return self._numbers(data)
         flow = bool(data) and all(
             isinstance(x, (int, float)) and not isinstance(x, bool) for x in data
         )
         return self.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow or None)
+
+    def _numbers(self, data: list) -> yaml.SequenceNode:
+        """The flow sequence of a list of ``int`` and ``float``, its scalars written as
+        ``represent_int`` and ``represent_float`` write them, without a call per number."""
+        style, nodes = self.default_style, []
+        for x in data:
+            text = repr(x)
+            if type(x) is int:
+                nodes.append(yaml.ScalarNode(_INT_TAG, text, style=style))
+                continue
+            if "." not in text:  # 1e+22 -> 1.0e+22, inf -> .inf
+                text = _SPECIAL_FLOATS.get(text) or text.replace("e", ".0e", 1)
+            nodes.append(yaml.ScalarNode(_FLOAT_TAG, text, style=style))
+        node = yaml.SequenceNode(_SEQ_TAG, nodes, flow_style=True)
+        if self.alias_key is not None:
+            self.represented_objects[self.alias_key] = node
+        return node
 
 
 Dumper.add_representer(list, Dumper.represent_list)
@@ -86,7 +139,7 @@ Dumper.add_representer(list, Dumper.represent_list)
 
 _EXPONENT_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
 for _cls in (_Loader, Dumper):
-    _cls.add_implicit_resolver("tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789"))
+    _cls.add_implicit_resolver(_FLOAT_TAG, _EXPONENT_FLOAT, list("-+0123456789"))
 
 
 class _YAMLProblem(Exception):
@@ -247,6 +300,18 @@ def _scalar(loader: _Loader, node, path: tuple) -> Any:
     return value
 
 
+def _decimal(node) -> int | float | None:
+    """The value of an int or float scalar written in plain decimal (:data:`_DECIMAL`), as
+    PyYAML's constructor gives it; ``None`` for any other node."""
+    if node.tag in _NUMBER_TAGS and isinstance(node, yaml.ScalarNode):
+        match = _DECIMAL.fullmatch(node.value)
+        if match and node.tag == _FLOAT_TAG:
+            return float(node.value)
+        if match and match.lastindex:
+            return int(node.value)
+    return None
+
+
 def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen: set) -> Any:
     line = node.start_mark.line + 1
     if id(node) in seen:
@@ -271,9 +336,19 @@ def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen
         if node.tag != _SEQ_TAG:
             raise _YAMLProblem(line, _tag_problem(node.tag))
         out_list = []
+        last_line, last_i = lines.get(path), -1  # the line of the latest entry in this list
         for i, item in enumerate(node.value):
-            lines[(*path, i)] = item.start_mark.line + 1
-            out_list.append(_construct(loader, item, (*path, i), lines, seen))
+            value, item_line = _decimal(item), item.start_mark.line + 1
+            if value is None:
+                lines[(*path, i)], last_line, last_i = item_line, item_line, i
+                out_list.append(_construct(loader, item, (*path, i), lines, seen))
+                continue
+            if id(item) in seen:
+                raise _YAMLProblem(item_line, "aliases (*name) are not allowed")
+            seen.add(id(item))
+            if item_line != last_line or i - last_i >= _LINE_STEP:
+                lines[(*path, i)], last_line, last_i = item_line, item_line, i
+            out_list.append(value)
         return out_list
     if node.tag not in _SCALAR_TAGS:
         raise _YAMLProblem(line, _tag_problem(node.tag))
@@ -281,10 +356,23 @@ def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen
 
 
 def _line_of(loc: tuple, lines: dict[tuple, int]) -> int | None:
+    """The line of a field, of a number in a list (on the line of the latest element before it
+    with an entry, fewer than ``_LINE_STEP`` back, else of the list), or of the closest field above.
+
+    >>> _line_of(("a", 70, "x"), load_yaml("a: [1, 2,\n  3]\nb: 0")[1])
+    1
+    >>> [_line_of(("a", i), load_yaml("a: [1, 2,\n  3]\nb: 0")[1]) for i in range(3)]
+    [1, 1, 2]
+    """
     path = tuple(p for p in loc if isinstance(p, int) or "[" not in str(p))
     while path:
         if path in lines:
             return lines[path]
+        *head, last = path
+        if isinstance(last, int) and not isinstance(last, bool):
+            for i in range(last - 1, max(last - _LINE_STEP, -1), -1):
+                if (*head, i) in lines:
+                    return lines[(*head, i)]
         path = path[:-1]
     return None
 
