@@ -1,51 +1,10 @@
-"""Result files: a whole :class:`~brainspec.results.ExperimentResult` in NetCDF or Zarr, and back.
+"""A whole :class:`~brainspec.results.ExperimentResult` in a file, and back.
 
-:meth:`ExperimentResult.save <brainspec.results.ExperimentResult.save>` calls :func:`save` and
-:func:`brainspec.load_result` calls :func:`load` (through the facade, :mod:`brainspec.api`). A
-file holds groups (NetCDF groups, or the groups of a Zarr store for a ``.zarr`` path)::
-
-    /                                        integration; attrs experiment_yaml, experiment_hash,
-                                             brainspec_version [, observation_failures]
-    /observations/<name>                     data; attr kind
-    /explorations/<name>                     attrs name, failures, observation_failures
-    /explorations/<name>/data                data (the exploration's kept data)
-    /explorations/<name>/observations/<obs>  data
-    /continuations/<name>                    attrs name, parameters, special_points
-    /continuations/<name>/branches/<i>       the i-th branch (complex variables split in two)
-    /continuations/<name>/curves/<i>         the i-th codimension-2 curve
-    /optimizations/<name>                    the history; attrs name, best, loss,
-                                             best_experiment (YAML)
-    /optimizations/<name>/targets/<target>   the data the target was compared with
-
-Only what the result holds is written (no observations: no ``/observations``), so the root
-alone, as earlier versions wrote it, is still a result. The collections list their names in
-order (attr ``names``); a ``/`` in a name is written ``%2F``. What NetCDF cannot hold is
-encoded and restored: complex variables as ``<name>_real`` and ``<name>_imag``, attributes
-that are not text or finite numbers (dicts, lists, booleans, None, NaN) as JSON, coordinates
-of Python objects (tuples) as JSON text; the attr ``brainspec_archive`` of each variable and
-group says how, and the dtypes and names to restore. The groups' coordinates differ from the
-root's (an observation's ``time`` is subsampled), so open a part with
-``xarray.open_datatree(path, group="observations")``, or all with ``xarray.open_groups``.
-
-The saved ``experiment_yaml`` holds the noise seed the run drew when the experiment set none,
-so that ``load_result(path).experiment.run()`` draws the same noise. An optimisation's
-``best_result`` is not saved: its ``best_experiment`` (saved, with the fit's noise seed) runs
-it again.
-
-Examples
---------
->>> import tempfile, pathlib
->>> from brainspec import Dynamics, SimulationExperiment
->>> from brainspec.schema import Noise
->>> exp = SimulationExperiment(dynamics=Dynamics(state_variables={"x": {"equation": "-x"}}))
->>> exp.integration.step_size, exp.integration.duration = 0.5, 2.0
->>> exp.integration.noise = Noise(intensity=0.1)
->>> result = exp.run("numpy")
->>> back = load(save(result, pathlib.Path(tempfile.mkdtemp()) / "r.nc"))
->>> back.experiment.integration.noise.seed == result.integration.data.attrs["seed"]
-True
->>> bool((back.experiment.run("numpy").integration.data == result.integration.data).all())
-True
+:func:`save` writes the result's parts, each in its group of a NetCDF file (or of a Zarr store,
+for a ``.zarr`` path), the root holding the integration and the experiment's YAML with the noise
+seed its run drew; :func:`load` reads them back, refusing a missing, damaged or edited file with
+a :class:`~brainspec.errors.SpecError`. The values go through :mod:`brainspec.archive.codec`;
+the groups are listed in :mod:`brainspec.archive`.
 """
 
 from __future__ import annotations
@@ -58,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from brainspec._version import __version__
+from brainspec.archive.codec import _decode_array, _encode_array, decode, encode
 from brainspec.budget import check_memory
 from brainspec.errors import SpecError
 from brainspec.results import (
@@ -69,196 +29,7 @@ from brainspec.results import (
     spec_hash,
 )
 
-__all__ = ["CODEC", "decode", "dumps", "encode", "load", "loads", "save"]
-
-#: the attribute of a variable or group that says how it was encoded (JSON)
-CODEC = "brainspec_archive"
-#: the range of the integers NetCDF keeps as attributes
-_INT64 = (-(2**63), 2**63 - 1)
-
-
-# -- JSON that keeps arrays, complex numbers and tuples ------------------------------------------
-def _tagged(value):
-    """``value`` as plain JSON data, with arrays, complex numbers and tuples tagged."""
-    if isinstance(value, dict):
-        return {str(k): _tagged(v) for k, v in value.items()}
-    if isinstance(value, tuple):
-        return {"__tuple__": [_tagged(v) for v in value]}
-    if isinstance(value, list):
-        return [_tagged(v) for v in value]
-    if isinstance(value, np.ndarray):
-        shape = list(value.shape)
-        if value.dtype.kind == "c":
-            parts = {"real": value.real.ravel().tolist(), "imag": value.imag.ravel().tolist()}
-            return {"__ndarray__": parts, "dtype": value.dtype.str, "shape": shape}
-        dtype = "object" if value.dtype.kind in "OT" else value.dtype.str
-        items = [_tagged(v) for v in value.ravel().tolist()]
-        return {"__ndarray__": items, "dtype": dtype, "shape": shape}
-    if isinstance(value, complex | np.complexfloating):
-        return {"__complex__": [float(value.real), float(value.imag)]}
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
-def _untagged(obj: dict):
-    """The ``object_hook`` that undoes :func:`_tagged`."""
-    if "__tuple__" in obj:
-        return tuple(obj["__tuple__"])
-    if "__complex__" in obj:
-        return complex(*obj["__complex__"])
-    if "__ndarray__" in obj:
-        items, dtype = obj["__ndarray__"], np.dtype(obj["dtype"])
-        if dtype.kind == "c":
-            flat = np.asarray(items["real"]) + 1j * np.asarray(items["imag"])
-            return flat.astype(dtype).reshape(obj["shape"])
-        if dtype.kind == "O":
-            return _cells(items).reshape(obj["shape"])
-        return np.asarray(items, dtype=dtype).reshape(obj["shape"])
-    return obj
-
-
-def _cells(items: list) -> np.ndarray:
-    """A 1-d object array of ``items`` (tuples stay whole, not a second dimension)."""
-    out = np.empty(len(items), dtype=object)
-    for k, item in enumerate(items):
-        out[k] = item
-    return out
-
-
-def dumps(value) -> str:
-    """JSON text of ``value``; arrays, complex numbers and tuples come back from :func:`loads`.
-
-    >>> loads(dumps({"e": np.array([1 + 2j, 3j]), "at": (1, "a")}))
-    {'e': array([1.+2.j, 0.+3.j]), 'at': (1, 'a')}
-    """
-    return json.dumps(_tagged(value))
-
-
-def loads(text: str):
-    """The value of :func:`dumps` text."""
-    return json.loads(text, object_hook=_untagged)
-
-
-# -- what NetCDF and Zarr can hold -----------------------------------------------------------------
-def _native(value) -> bool:
-    """Whether NetCDF keeps the attribute ``value`` as it is (text, finite numbers)."""
-    if isinstance(value, bool | np.bool_):
-        return False
-    if isinstance(value, int | np.integer):
-        return _INT64[0] <= int(value) <= _INT64[1]
-    return isinstance(value, str) or bool(isinstance(value, float) and np.isfinite(value))
-
-
-def _encode_attrs(attrs: dict) -> tuple[dict, list[str]]:
-    """Attributes NetCDF can hold, and the keys of those written as JSON."""
-    as_json = [key for key, value in attrs.items() if not _native(value)]
-    return {k: dumps(v) if k in as_json else v for k, v in attrs.items()}, as_json
-
-
-def _decode_attrs(attrs: dict, as_json) -> dict:
-    """Undo :func:`_encode_attrs` (NetCDF's numpy scalars become Python numbers)."""
-    plain = {k: v.item() if isinstance(v, np.generic) else v for k, v in attrs.items()}
-    return {k: loads(v) if k in as_json else v for k, v in plain.items()}
-
-
-def _encode_variable(name: str, variable: xr.Variable) -> dict[str, xr.Variable]:
-    """``name -> variable`` NetCDF can write (two for a complex one), each with its codec."""
-    attrs, as_json = _encode_attrs(variable.attrs)
-    codec: dict = {"json": as_json} if as_json else {}
-    values = variable.values
-    if values.dtype.kind == "c":
-        codec |= {"complex": name, "dtype": values.dtype.str}
-        return {
-            f"{name}_{part}": xr.Variable(
-                variable.dims, getattr(values, part), {**attrs, CODEC: json.dumps(codec)}
-            )
-            for part in ("real", "imag")
-        }
-    if values.dtype.kind in "OUT":
-        codec["dtype"] = "object" if values.dtype.kind in "OT" else values.dtype.str
-        flat = values.ravel().tolist()
-        if not all(isinstance(v, str) for v in flat):
-            codec["elements"] = "json"
-            flat = [dumps(v) for v in flat]
-        values = np.array(flat, dtype=object).reshape(values.shape)
-        if values.size == 0:
-            values = values.astype(str)
-    if codec:
-        attrs[CODEC] = json.dumps(codec)
-    return {name: xr.Variable(variable.dims, values, attrs)}
-
-
-def encode(ds: xr.Dataset) -> xr.Dataset:
-    """``ds`` in a form NetCDF and Zarr can write; :func:`decode` restores it.
-
-    >>> ds = xr.Dataset({"e": ("k", [1j, 2.0])}, attrs={"on": True, "n": None})
-    >>> sorted(encode(ds).data_vars), encode(ds).attrs["on"]
-    (['e_imag', 'e_real'], 'true')
-    >>> decode(encode(ds)).identical(ds)
-    True
-    """
-    data, coords = {}, {}
-    for name, variable in ds.variables.items():
-        target = coords if name in ds.coords else data
-        target.update(_encode_variable(str(name), variable.to_base_variable()))
-    attrs, as_json = _encode_attrs(ds.attrs)
-    codec = {"variables": [str(k) for k in ds.data_vars]}
-    if as_json:
-        codec["json"] = as_json
-    attrs[CODEC] = json.dumps(codec)
-    return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
-def _decode_variable(variable: xr.Variable) -> tuple[xr.Variable, dict]:
-    """The variable as it was before :func:`_encode_variable`, and its codec."""
-    attrs = dict(variable.attrs)
-    codec = json.loads(attrs.pop(CODEC, "{}"))
-    attrs = _decode_attrs(attrs, codec.get("json", ()))
-    values = variable.values
-    if codec.get("elements") == "json":
-        values = _cells([loads(str(v)) for v in values.ravel().tolist()]).reshape(values.shape)
-    elif codec.get("dtype") == "object":
-        values = _cells([str(v) for v in values.ravel().tolist()]).reshape(values.shape)
-    elif "dtype" in codec and "complex" not in codec:
-        values = values.astype(codec["dtype"])
-    return xr.Variable(variable.dims, values, attrs), codec
-
-
-def decode(ds: xr.Dataset) -> xr.Dataset:
-    """The dataset :func:`encode` wrote (variables without a codec are kept as they are)."""
-    data, coords, parts = {}, {}, {}
-    for name, variable in ds.variables.items():
-        decoded, codec = _decode_variable(variable)
-        if "complex" in codec:
-            parts.setdefault(codec["complex"], {})[str(name)] = (decoded, codec["dtype"])
-        else:
-            (coords if name in ds.coords else data)[str(name)] = decoded
-    for name, pieces in parts.items():
-        (real, dtype), (imag, _) = pieces[f"{name}_real"], pieces[f"{name}_imag"]
-        values = (real.values + 1j * imag.values).astype(dtype)
-        target = coords if f"{name}_real" in ds.coords else data
-        target[name] = xr.Variable(real.dims, values, real.attrs)
-    attrs = dict(ds.attrs)
-    codec = json.loads(attrs.pop(CODEC, "{}"))
-    order = [*codec.get("variables", ()), *data]
-    data = {k: data[k] for k in dict.fromkeys(order) if k in data}
-    return xr.Dataset(data, coords=coords, attrs=_decode_attrs(attrs, codec.get("json", ())))
-
-
-def _encode_array(array: xr.DataArray, variable: str, **attrs) -> xr.Dataset:
-    """A group holding ``array`` as ``variable`` (its own name in the codec), with ``attrs``."""
-    ds = encode(array.drop_encoding().to_dataset(name=variable).assign_attrs(attrs))
-    codec = json.loads(ds[variable].attrs.get(CODEC, "{}")) | {"name": _tagged(array.name)}
-    ds[variable].attrs[CODEC] = json.dumps(codec)
-    return ds
-
-
-def _decode_array(ds: xr.Dataset, variable: str) -> xr.DataArray:
-    """The DataArray :func:`_encode_array` wrote (named as it was)."""
-    codec = json.loads(ds[variable].attrs.get(CODEC, "{}"))
-    array = decode(ds)[variable]
-    return array.rename(codec["name"]) if "name" in codec else array
+__all__ = ["load", "save"]
 
 
 # -- the groups of a result ---------------------------------------------------------------------
@@ -340,7 +111,7 @@ def _as_run(experiment, integration: IntegrationResult):
 def save(result: ExperimentResult, path: str | Path) -> Path:
     """Write ``result`` whole to NetCDF (or Zarr, for a ``.zarr`` path); the path.
 
-    See the module docstring for the groups; :func:`load` reads them back.
+    See :mod:`brainspec.archive` for the groups; :func:`load` reads them back.
     """
     from brainspec.io.yaml import load_spec
     from brainspec.schema import SimulationExperiment
