@@ -8,8 +8,9 @@ files and values that cannot be read (integers of thousands of digits, impossibl
 refused with a :class:`~brainspec.SpecError` naming the file, the line and the field.
 
 Long lists of numbers (a sparse connectome's edge columns) take a fast path both ways: plain
-decimal numbers are tagged, read and written without PyYAML's per-scalar Python code, giving the
-same data and the same text, and numbers in a list get a line entry only where the line changes.
+decimal numbers are tagged, read and written without PyYAML's per-scalar Python code (same data,
+same text), a list's numbers get line entries only where a line starts, and the garbage
+collector is paused while the nodes are built.
 
 Examples
 --------
@@ -30,7 +31,11 @@ brainspec.errors.SpecError: <text>:1: when: cannot read '2024-02-30' as a date (
 from __future__ import annotations
 
 import codecs
+import gc
 import re
+from contextlib import contextmanager
+from itertools import chain, compress
+from operator import attrgetter, ne
 from pathlib import Path
 from typing import Any
 
@@ -58,14 +63,17 @@ _SCALAR_TAGS = {
 }
 _INT_TAG = "tag:yaml.org,2002:int"
 _FLOAT_TAG = "tag:yaml.org,2002:float"
-_NUMBER_TAGS = {_INT_TAG, _FLOAT_TAG}
 
-#: a plain decimal integer (no leading zero: YAML 1.1 reads ``012`` as octal; at most 18 digits,
-#: so it always fits) or a decimal float with a point or an exponent (no ``_``, no base 60):
+#: a plain decimal integer (group 1; no leading zero: YAML 1.1 reads ``012`` as octal; at most
+#: 18 digits, so it always fits) or float (with a point or an exponent; no ``_``, no base 60):
 #: PyYAML's resolvers give these the int and float tags, and ``int()``/``float()`` their values
-_DECIMAL = re.compile(r"[-+]?(?:(0|[1-9][0-9]{0,17})|[0-9]+(?:\.[0-9]*)?(?:[eE][-+]?[0-9]+)?)")
+_DECIMAL = re.compile(
+    r"[-+]?(?:(0|[1-9][0-9]{0,17})|[0-9]+(?:\.[0-9]*(?:[eE][-+]?[0-9]+)?|[eE][-+]?[0-9]+))"
+)
+_READ = {_INT_TAG: int, _FLOAT_TAG: float}  # ``!!float 5`` is 5.0; ``!!int 1.5`` an error
+_TAG, _VALUE, _ROW = attrgetter("tag"), attrgetter("value"), attrgetter("start_mark.line")
 
-#: a number in a list gets its own line entry at least every this many elements (see _line_of)
+#: a list of numbers has a line entry for the first number of each line and every this many
 _LINE_STEP = 64
 
 #: the float reprs without a point, as ``SafeRepresenter.represent_float`` writes them
@@ -78,6 +86,19 @@ _FLOAT_BITS, _FLOAT_DIGITS = 1024, 309
 _KINDS = {"int": "an integer", "float": "a number", "bool": "true or false", "timestamp": "a date"}
 
 _UTF8_HINT = "save the file as UTF-8 (in most editors: Save As..., encoding UTF-8)"
+
+
+@contextmanager
+def _gc_paused():
+    """Pause Python's cyclic garbage collector while the nodes of a document are built: its
+    passes over a million nodes (which hold no garbage cycles) took as long as the YAML work."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 class _DecimalResolver:
@@ -103,10 +124,14 @@ class Dumper(_DecimalResolver, getattr(yaml, "CSafeDumper", yaml.SafeDumper)):
     """SafeDumper that reads scalars as :class:`_Loader` does, so it quotes ``'1e-3'`` strings,
     and writes lists of numbers (matrix rows, values per node) on one line.
 
-    >>> print(yaml.dump({"w": [1, -0.0, 1e22, float("inf")], "s": "1e-3"}, Dumper=Dumper), end="")
-    w: [1, -0.0, 1.0e+22, .inf]
+    >>> print(yaml.dump({"s": "1e-3", "w": [1, -0.0, 1e22, float("inf")]}, Dumper=Dumper), end="")
     s: '1e-3'
+    w: [1, -0.0, 1.0e+22, .inf]
     """
+
+    def represent(self, data):
+        with _gc_paused():
+            super().represent(data)
 
     def represent_list(self, data):
         if data and {*map(type, data)} <= {int, float}:
@@ -114,20 +139,17 @@ class Dumper(_DecimalResolver, getattr(yaml, "CSafeDumper", yaml.SafeDumper)):
         flow = bool(data) and all(
             isinstance(x, (int, float)) and not isinstance(x, bool) for x in data
         )
-        return self.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow or None)
+        return self.represent_sequence(_SEQ_TAG, data, flow_style=flow or None)
 
     def _numbers(self, data: list) -> yaml.SequenceNode:
         """The flow sequence of a list of ``int`` and ``float``, its scalars written as
         ``represent_int`` and ``represent_float`` write them, without a call per number."""
         style, nodes = self.default_style, []
         for x in data:
-            text = repr(x)
-            if type(x) is int:
-                nodes.append(yaml.ScalarNode(_INT_TAG, text, style=style))
-                continue
-            if "." not in text:  # 1e+22 -> 1.0e+22, inf -> .inf
+            text, tag = repr(x), _INT_TAG if type(x) is int else _FLOAT_TAG
+            if "." not in text and tag is _FLOAT_TAG:  # 1e+22 -> 1.0e+22, inf -> .inf
                 text = _SPECIAL_FLOATS.get(text) or text.replace("e", ".0e", 1)
-            nodes.append(yaml.ScalarNode(_FLOAT_TAG, text, style=style))
+            nodes.append(yaml.ScalarNode(tag, text, style=style))
         node = yaml.SequenceNode(_SEQ_TAG, nodes, flow_style=True)
         if self.alias_key is not None:
             self.represented_objects[self.alias_key] = node
@@ -230,10 +252,11 @@ def load_yaml(text: str, name: str = "<text>") -> tuple[Any, dict[tuple, int]]:
     loader = _Loader(text)
     lines: dict[tuple, int] = {}
     try:
-        node = loader.get_single_node()
-        if node is None:
-            raise SpecError(f"{name}: the document is empty")
-        return _construct(loader, node, (), lines, set()), lines
+        with _gc_paused():
+            node = loader.get_single_node()
+            if node is None:
+                raise SpecError(f"{name}: the document is empty")
+            return _construct(loader, node, (), lines, set() if "&" in text else None), lines
     except _YAMLProblem as err:
         raise SpecError(f"{name}:{err.line}: {err.message}", hint=err.hint) from None
     except yaml.MarkedYAMLError as err:
@@ -300,23 +323,45 @@ def _scalar(loader: _Loader, node, path: tuple) -> Any:
     return value
 
 
-def _decimal(node) -> int | float | None:
-    """The value of an int or float scalar written in plain decimal (:data:`_DECIMAL`), as
-    PyYAML's constructor gives it; ``None`` for any other node."""
-    if node.tag in _NUMBER_TAGS and isinstance(node, yaml.ScalarNode):
-        match = _DECIMAL.fullmatch(node.value)
-        if match and node.tag == _FLOAT_TAG:
-            return float(node.value)
-        if match and match.lastindex:
-            return int(node.value)
-    return None
+def _plain_numbers(items: list, path: tuple, lines: dict[tuple, int], seen) -> list | None:
+    """The values of a sequence's items when each is an int or float scalar in plain decimal
+    (:data:`_DECIMAL`), as PyYAML's constructors give them, read in C loops rather than a call
+    per item; ``None`` (and nothing recorded) for any other sequence, or one holding an alias.
+
+    The lines of the first item of each line and of every ``_LINE_STEP``-th are recorded: the
+    others are on the line of the closest one before them (:func:`_line_of`).
+    """
+    if not items or {*map(type, items)} != {yaml.ScalarNode}:
+        return None
+    ids = [] if seen is None else list(map(id, items))
+    tags, values = list(map(_TAG, items)), list(map(_VALUE, items))
+    if len({*ids}) < len(ids) or (seen and not seen.isdisjoint(ids)) or {*tags} - _READ.keys():
+        return None
+    if not all(map(_DECIMAL.fullmatch, values)):
+        return None
+    try:  # int() refuses a float's text, as PyYAML's constructor does
+        if len({*tags}) == 1:
+            out = list(map(_READ[tags[0]], values))
+        else:
+            out = [_READ[tag](value) for tag, value in zip(tags, values, strict=True)]
+    except ValueError:
+        return None
+    if seen is not None:
+        seen.update(ids)
+    rows = list(map(_ROW, items))
+    starts = compress(range(1, len(rows)), map(ne, rows[1:], rows))  # of the lines after the first
+    lines.update(((*path, i), rows[i] + 1) for i in chain(range(0, len(rows), _LINE_STEP), starts))
+    return out
 
 
-def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen: set) -> Any:
+def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen) -> Any:
+    """The data of a node; ``seen`` holds the ids of the nodes met (an alias is a node met
+    twice), or is ``None`` for a document without ``&``: without an anchor there is no alias."""
     line = node.start_mark.line + 1
-    if id(node) in seen:
-        raise _YAMLProblem(line, "aliases (*name) are not allowed")
-    seen.add(id(node))
+    if seen is not None:
+        if id(node) in seen:
+            raise _YAMLProblem(line, "aliases (*name) are not allowed")
+        seen.add(id(node))
     if isinstance(node, yaml.MappingNode):
         if node.tag != _MAP_TAG:
             raise _YAMLProblem(line, _tag_problem(node.tag))
@@ -335,20 +380,13 @@ def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen
     if isinstance(node, yaml.SequenceNode):
         if node.tag != _SEQ_TAG:
             raise _YAMLProblem(line, _tag_problem(node.tag))
+        numbers = _plain_numbers(node.value, path, lines, seen)
+        if numbers is not None:
+            return numbers
         out_list = []
-        last_line, last_i = lines.get(path), -1  # the line of the latest entry in this list
         for i, item in enumerate(node.value):
-            value, item_line = _decimal(item), item.start_mark.line + 1
-            if value is None:
-                lines[(*path, i)], last_line, last_i = item_line, item_line, i
-                out_list.append(_construct(loader, item, (*path, i), lines, seen))
-                continue
-            if id(item) in seen:
-                raise _YAMLProblem(item_line, "aliases (*name) are not allowed")
-            seen.add(id(item))
-            if item_line != last_line or i - last_i >= _LINE_STEP:
-                lines[(*path, i)], last_line, last_i = item_line, item_line, i
-            out_list.append(value)
+            lines[(*path, i)] = item.start_mark.line + 1
+            out_list.append(_construct(loader, item, (*path, i), lines, seen))
         return out_list
     if node.tag not in _SCALAR_TAGS:
         raise _YAMLProblem(line, _tag_problem(node.tag))
@@ -356,13 +394,12 @@ def _construct(loader: _Loader, node, path: tuple, lines: dict[tuple, int], seen
 
 
 def _line_of(loc: tuple, lines: dict[tuple, int]) -> int | None:
-    """The line of a field, of a number in a list (on the line of the latest element before it
-    with an entry, fewer than ``_LINE_STEP`` back, else of the list), or of the closest field above.
+    """The line of a field, of an item of a list of numbers (that of the closest item before it
+    with a line entry, fewer than ``_LINE_STEP`` back), or of the closest field above it.
 
-    >>> _line_of(("a", 70, "x"), load_yaml("a: [1, 2,\n  3]\nb: 0")[1])
-    1
-    >>> [_line_of(("a", i), load_yaml("a: [1, 2,\n  3]\nb: 0")[1]) for i in range(3)]
-    [1, 1, 2]
+    >>> _, lines = load_yaml("a: [1, 2,\\n  3]\\nb: 0")
+    >>> [_line_of(("a", i), lines) for i in range(3)], _line_of(("b", "c"), lines)
+    ([1, 1, 2], 3)
     """
     path = tuple(p for p in loc if isinstance(p, int) or "[" not in str(p))
     while path:
