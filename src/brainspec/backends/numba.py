@@ -298,8 +298,9 @@ def _with_slp(dispatcher):
     numba leaves SLP off by default since it met miscompilations (numba PR #8852); the llvm
     backend keeps it on for every driver. A network block's members sit side by side in
     ``<NETWORK_BLOCK x double>`` rows whose straight-line arithmetic only SLP turns into
-    vector instructions: with it a 16-member coupling sweep on 80 delayed regions takes 0.13x
-    of 16 single runs instead of 0.40x. Its numbers are tested equal to the member driver's.
+    vector instructions: with it a 16-member coupling sweep on 80 delayed regions takes
+    0.1-0.2x the time of 16 single runs instead of 0.4x (``benchmarks/bench_network_sweep.py``).
+    Its numbers are tested equal to the member driver's.
     """
 
     def call(*args):
