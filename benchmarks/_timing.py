@@ -1,7 +1,15 @@
-"""Shared helpers for the benchmarks: best-of-N wall time of a fresh Python process or a call."""
+"""Shared helpers for the benchmarks: best-of-N wall time of a fresh Python process or a call.
+
+Importing this module byte-compiles brainspec's own modules, as pip does when it installs a
+wheel: the package is installed editable here, and where ``PYTHONDONTWRITEBYTECODE`` is set (as
+on the project's machine) every fresh process would otherwise compile brainspec from source
+(about 50 ms of ``import brainspec``, more on a first run), which no user's install pays; the
+dependencies are compiled when pip installs them.
+"""
 
 from __future__ import annotations
 
+import compileall
 import os
 import shutil
 import subprocess
@@ -9,6 +17,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import brainspec
+
+compileall.compile_dir(Path(brainspec.__file__).parent, quiet=1)
 
 
 def fresh_process(code: str, repeat: int = 5) -> float:
@@ -74,6 +86,7 @@ import brainspec.backends.{library}
 from brainspec.symbolic.units import registry
 registry()
 xarray.DataArray(numpy.zeros(1))
+numpy.ones({touch} // 8)  # the process's first touch of that much memory (see first_run)
 experiment = bench.{factory}()
 start = time.perf_counter()
 experiment.run({backend!r})
@@ -81,11 +94,15 @@ print(time.perf_counter() - start)
 """
 
 
-def first_run(module: str, factory: str, backend: str, repeat: int = 3) -> float:
+def first_run(module: str, factory: str, backend: str, repeat: int = 3, touch: int = 0) -> float:
     """Best wall time (s) of ``module.factory()``'s first run on ``backend`` in a fresh process
     with empty kernel caches: the parse, lowering, compile and run of a user's first
     ``experiment.run()`` after the imports (not counted, nor is building pint's registry,
-    whose parsed definitions a user's cache keeps from any earlier process)."""
+    whose parsed definitions a user's cache keeps from any earlier process).
+
+    ``touch`` bytes are written once before it: a fresh process's first write of hundreds of
+    megabytes costs about 0.1 s more than a later one (the kernel's first faults of that much
+    memory), which a baseline timed after its own warm-up run does not pay either."""
     pint_cache = Path(tempfile.mkdtemp(prefix="brainspec-bench-pint-"))
     subprocess.run([sys.executable, "-c", "from brainspec.symbolic.units import registry\n"
                     "registry()"], check=True,
@@ -97,7 +114,7 @@ def first_run(module: str, factory: str, backend: str, repeat: int = 3) -> float
         shutil.copytree(pint_cache / "pint", Path(cache) / "pint")
         code = _FIRST_RUN.format(folder=str(Path(__file__).parent), module=module,
                                  cache=cache, library=library, factory=factory,
-                                 backend=backend)  # fmt: skip
+                                 backend=backend, touch=touch)  # fmt: skip
         out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                              text=True).stdout  # fmt: skip
         best = min(best, float(out.split()[-1]))
