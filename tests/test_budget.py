@@ -360,5 +360,13 @@ def test_a_long_sweep_is_cut_so_that_the_progress_bar_moves(monkeypatch, caplog)
     monkeypatch.setattr(execute, "CHUNK_UPDATES", 10.0)  # never less than a block a chunk
     fresh = sweep()
     assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30) == 64
-    # on jax a chunk is one traced call (a new size compiles again): only memory cuts it
-    assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30, backend="jax") > 200
+    # on jax a chunk is one traced call (a new size compiles again): only memory cuts it, the
+    # memory limit and half a GPU's memory, not the chunk budget
+    assert execute._chunk_size(fresh.explorations["e"], fresh, 2**10, backend="jax") > 200
+    monkeypatch.setenv(ENVIRONMENT, "80 kB")  # 1000 rows x 8 bytes a member
+    assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30, backend="JAX") == 10
+    monkeypatch.delenv(ENVIRONMENT)
+    from brainspec.backends import jax as jax_backend
+
+    monkeypatch.setattr(jax_backend, "device_memory", lambda: 16_000)
+    assert execute._chunk_size(fresh.explorations["e"], fresh, 2**30, backend="jax") == 2

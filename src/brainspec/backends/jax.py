@@ -37,7 +37,8 @@ from brainspec.lower.kernel import KernelSpec, kernel_source
 from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
 
 __all__ = [
-    "NAME", "SCAN_WRAPPER", "compile_kernel", "namespace", "render_source", "simulate", "x64",
+    "NAME", "SCAN_WRAPPER", "compile_kernel", "device_memory", "namespace", "render_source",
+    "simulate", "x64",
 ]  # fmt: skip
 
 NAME = "jax"
@@ -81,6 +82,20 @@ def namespace() -> dict:
         "lax": jax.lax, "stack": jnp.stack, "arange": jnp.arange, "asarray": jnp.asarray,
         "broadcast_to": jnp.broadcast_to,
     }  # fmt: skip
+
+
+def device_memory() -> int | None:
+    """Half the bytes jax may allocate on its default device (a GPU's memory, as jax reports
+    it), or ``None`` where it reports none (the CPU: the host's memory is the limit there).
+
+    >>> device_memory() is None or device_memory() > 0
+    True
+    """
+    import jax
+
+    stats = jax.devices()[0].memory_stats() or {}
+    limit = stats.get("bytes_limit")
+    return int(limit) // 2 if limit else None
 
 
 def x64():

@@ -259,9 +259,10 @@ def _chunk_size(
     the local threads (:data:`~brainspec.backends.loops.NETWORK_BLOCK` each), and no more
     than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves;
     so does any other sweep's (blocks of :data:`~brainspec.backends.loops.BLOCK` members,
-    :data:`CHUNK_UPDATES`). On jax (``backend``) a chunk is one traced call, its members
-    side by side on the device, and each new chunk size compiles again: there only the
-    memory budget cuts (``backend``: a name or a backend object)."""
+    :data:`CHUNK_UPDATES`). On jax (``backend``: a name or a backend object) a chunk is one
+    traced call, its members side by side on the device, and each new chunk size compiles
+    again: there only memory cuts, the memory limit of :mod:`brainspec.budget` and half the
+    device's (a GPU's), not ``memory_budget``."""
     if exploration.chunk_size is not None:
         return exploration.chunk_size
     from brainspec.budget import memory_limit
@@ -293,8 +294,14 @@ def _chunk_size(
             numbers += history_numbers(
                 lengths, speed, dt, n_history, n_nodes, interpolate=net.delays == "interpolate"
             )[1]
+    name = backend if isinstance(backend, str) else getattr(backend, "NAME", "")
+    on_jax = str(name).lower() == "jax"
+    if on_jax:
+        from brainspec.backends.jax import device_memory
+
+        memory_budget = device_memory() or memory_limit()
     size = int(max(1, min(memory_budget, memory_limit()) // (max(numbers, 1) * 8)))
-    if (backend if isinstance(backend, str) else getattr(backend, "NAME", "")).lower() == "jax":
+    if on_jax:
         return size
     from brainspec.backends.loops import BLOCK, NETWORK_BLOCK
     from brainspec.backends.members import worker_threads
