@@ -60,11 +60,12 @@ def cold_caches():
     """
     from brainspec.backends import llvm
     from brainspec.backends import numba as nb
-    from brainspec.lower import program
+    from brainspec.lower import kernel, program
     from brainspec.symbolic import model
 
     os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
     program._PROGRAMS.clear()
+    kernel._SOURCES.clear()
     model._PARSED.clear()
     model._SCALAR.clear()
     nb._CACHE.clear()

@@ -45,6 +45,7 @@ from __future__ import annotations
 import keyword
 import math
 import re
+import threading
 import unicodedata
 from dataclasses import dataclass
 from fractions import Fraction
@@ -295,9 +296,27 @@ def _combination(coefficients, names: list[str]) -> str:
     return terms[0] if len(terms) == 1 else "(" + " + ".join(terms) + ")"
 
 
+#: kernel key -> its source: a driver of each backend prints it several times
+_SOURCES: dict[str, str] = {}
+_SOURCES_KEPT = 256
+_SOURCES_LOCK = threading.Lock()
+
+
 @refuse_deep_nesting
 def kernel_source(spec: KernelSpec) -> str:
-    """The generated source for ``spec`` (see the module docstring)."""
+    """The generated source for ``spec`` (see the module docstring), printed once per kernel
+    key (the last :data:`_SOURCES_KEPT` are kept)."""
+    source = _SOURCES.get(spec.key)
+    if source is None:
+        source = _printed_kernel(spec)
+        with _SOURCES_LOCK:  # threads (a Dask worker's) write one at a time
+            while len(_SOURCES) >= _SOURCES_KEPT:
+                _SOURCES.pop(next(iter(_SOURCES)))  # the oldest
+            _SOURCES[spec.key] = source
+    return source
+
+
+def _printed_kernel(spec: KernelSpec) -> str:
     from brainspec.integrators.methods import method
 
     prog = spec.program
