@@ -1,8 +1,9 @@
 """Explorations: Jansen-Rit, 1,000 values of mu, 10,000 Heun steps each (dt 0.1 ms).
 
 Baseline, in this process: a vectorised numpy Heun of the same arithmetic (all members at once,
-a Python loop over steps). Targets (issue 4): brainspec's first run (compile included) at most
-1/2 and a repeated run at most 1/7 of the numpy time. Also: members x steps per second for the
+a Python loop over steps). Targets (issue 4): brainspec's first run (compile included; timed in
+a fresh process by :func:`_timing.first_run`) at most 1/2 and a repeated run at most 1/7 of
+the numpy time. Also: members x steps per second for the
 spring with 10^5 members, against a hand-written numba loop.
 """
 
@@ -10,10 +11,9 @@ from __future__ import annotations
 
 import os
 import tempfile
-import time
 
 import numpy as np
-from _timing import best_of, cold_caches, report
+from _timing import best_of, cold_caches, first_run, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
@@ -107,11 +107,11 @@ if __name__ == "__main__":
     baseline = best_of(numpy_sweep, repeat=1)
     expected = numpy_sweep()
     for backend in ("auto", "llvm", "numba", "jax"):
-        cold_caches()  # a backend's first run pays its one-off initialisation (numba's: 0.5 s)
+        # each first run in a fresh process, so that none pays another's one-off set-up
+        first = first_run("bench_exploration", "jr_sweep", backend)
+        cold_caches()
         exp = jr_sweep()
-        start = time.perf_counter()
         got = exp.run(backend).explorations["mu"].data.sel(reduction="ptp").values
-        first = time.perf_counter() - start
         np.testing.assert_allclose(got, expected.T, rtol=1e-6, atol=1e-9)
         warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
         report(f"JR 1000 mu x 10k steps, {backend} first run vs numpy", first, baseline, 0.5)
