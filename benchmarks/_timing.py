@@ -76,7 +76,8 @@ def cold_caches():
 
 #: a fresh process's first run: what it imports and sets up is not part of the run (the
 #: backend's module, xarray's first array, pint's registry from its warm cache), the parse,
-#: lowering and compile are (into an empty kernel cache)
+#: lowering and compile are (into an empty kernel cache); the baseline runs before it in the
+#: same process, twice (its own warm-up, then the timed run)
 _FIRST_RUN = """
 import os, sys, time
 sys.path.insert(0, {folder!r})
@@ -87,36 +88,42 @@ import brainspec.backends.{library}
 from brainspec.symbolic.units import registry
 registry()
 xarray.DataArray(numpy.zeros(1))
-numpy.ones({touch} // 8)  # the process's first touch of that much memory (see first_run)
+bench.{baseline}()
+start = time.perf_counter()
+bench.{baseline}()
+baseline = time.perf_counter() - start
 experiment = bench.{factory}()
 start = time.perf_counter()
 experiment.run({backend!r})
-print(time.perf_counter() - start)
+print(time.perf_counter() - start, baseline)
 """
 
 
-def first_run(module: str, factory: str, backend: str, repeat: int = 3, touch: int = 0) -> float:
-    """Best wall time (s) of ``module.factory()``'s first run on ``backend`` in a fresh process
-    with empty kernel caches: the parse, lowering, compile and run of a user's first
-    ``experiment.run()`` after the imports (not counted, nor is building pint's registry,
-    whose parsed definitions a user's cache keeps from any earlier process).
+def first_run(
+    module: str, factory: str, backend: str, baseline: str, repeat: int = 3
+) -> tuple[float, float]:
+    """Best wall times (s) of ``module.factory()``'s first run on ``backend`` in a fresh
+    process with empty kernel caches, and of ``module.baseline()`` in the same process before
+    it (after a warm-up call of its own, so that both find the process's memory as a second
+    run does: a fresh process's first write of hundreds of megabytes costs about 0.1 s more).
 
-    ``touch`` bytes are written once before it: a fresh process's first write of hundreds of
-    megabytes costs about 0.1 s more than a later one (the kernel's first faults of that much
-    memory), which a baseline timed after its own warm-up run does not pay either."""
+    The first run is the parse, lowering, compile and run of a user's first
+    ``experiment.run()`` after the imports (not counted, nor is building pint's registry,
+    whose parsed definitions a user's cache keeps from any earlier process)."""
     pint_cache = Path(tempfile.mkdtemp(prefix="brainspec-bench-pint-"))
     subprocess.run([sys.executable, "-c", "from brainspec.symbolic.units import registry\n"
                     "registry()"], check=True,
                    env=dict(os.environ, BRAINSPEC_CACHE_DIR=str(pint_cache)))  # fmt: skip
     library = "llvm" if backend == "auto" else backend
-    best = float("inf")
+    first = reference = float("inf")
     for _ in range(repeat):
         cache = tempfile.mkdtemp(prefix="brainspec-bench-")
         shutil.copytree(pint_cache / "pint", Path(cache) / "pint")
         code = _FIRST_RUN.format(folder=str(Path(__file__).parent), module=module,
                                  cache=cache, library=library, factory=factory,
-                                 backend=backend, touch=touch)  # fmt: skip
+                                 backend=backend, baseline=baseline)  # fmt: skip
         out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                              text=True).stdout  # fmt: skip
-        best = min(best, float(out.split()[-1]))
-    return best
+        ours, theirs = map(float, out.split()[-2:])
+        first, reference = min(first, ours), min(reference, theirs)
+    return first, reference

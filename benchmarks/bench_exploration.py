@@ -2,9 +2,9 @@
 
 Baseline, in this process: a vectorised numpy Heun of the same arithmetic (all members at once,
 a Python loop over steps). Targets (issue 4): brainspec's first run (compile included; timed in
-a fresh process by :func:`_timing.first_run`) at most 1/2 and a repeated run at most 1/7 of
-the numpy time. Also: members x steps per second for the
-spring with 10^5 members, against a hand-written numba loop.
+a fresh process against numpy's time there, :func:`_timing.first_run`) at most 1/2 and a
+repeated run at most 1/7 of the numpy time. Also: members x steps per second for the spring
+with 10^5 members, against a hand-written numba loop.
 """
 
 from __future__ import annotations
@@ -108,13 +108,16 @@ if __name__ == "__main__":
     expected = numpy_sweep()
     for backend in ("auto", "llvm", "numba", "jax"):
         # each first run in a fresh process, so that none pays another's one-off set-up
-        first = first_run("bench_exploration", "jr_sweep", backend)
+        first, numpy_there = first_run("bench_exploration", "jr_sweep", backend, "numpy_sweep")
         cold_caches()
         exp = jr_sweep()
         got = exp.run(backend).explorations["mu"].data.sel(reduction="ptp").values
         np.testing.assert_allclose(got, expected.T, rtol=1e-6, atol=1e-9)
         warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
-        report(f"JR 1000 mu x 10k steps, {backend} first run vs numpy", first, baseline, 0.5)
+        report(
+            f"JR 1000 mu x 10k steps, {backend} first run vs numpy (in a fresh process)",
+            first, numpy_there, 0.5,
+        )  # fmt: skip
         report(f"JR 1000 mu x 10k steps, {backend} repeated run vs numpy", warm, baseline, 1 / 7)
     members, steps = 100_000, 1000
     hand = hand_numba_spring(members, steps)

@@ -6,9 +6,9 @@ a Python loop over steps) that writes its trace into one preallocated array. Tar
 brainspec's first run (compile included) at most 0.5 and a repeated run at most 0.15 of the
 numpy time, i.e. within about twice the time it takes to write the trace to memory. A first
 run is timed in a fresh process (:func:`_timing.first_run`: after the imports, with empty
-kernel caches, compile included), so that none pays another backend's set-up; like the numpy
-baseline, timed after its own warm-up run, that process has written the trace's size of memory
-once before (a process's first write of 480 MB costs about 0.1 s more than later ones). Also
+kernel caches, compile included), so that none pays another backend's set-up, against the
+numpy baseline timed in that process before it (after its own warm-up run, which also spares
+both the process's first write of 480 MB, about 0.1 s more than later ones). Also
 printed: the time of writing the trace once (``np.empty`` filled row by row), the floor of any
 run that keeps it.
 """
@@ -73,7 +73,9 @@ if __name__ == "__main__":
     print(f"writing the 480 MB trace once: {floor * 1e3:.1f} ms ({floor / baseline:.2f} of numpy)")
     for backend in ("auto", "llvm", "numba"):
         # each first run in a fresh process, so that none pays another's one-off set-up
-        first = first_run("bench_traced_sweep", "jr_traced_sweep", backend, touch=expected.nbytes)
+        first, numpy_there = first_run(
+            "bench_traced_sweep", "jr_traced_sweep", backend, "numpy_traced_sweep"
+        )
         cold_caches()
         exp = jr_traced_sweep()
         data = exp.run(backend).explorations["mu"].data
@@ -81,7 +83,10 @@ if __name__ == "__main__":
         np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-9)
         del data, got
         warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=3)
-        report(f"JR 1000 mu x 10k steps traced, {backend} first run vs numpy", first, baseline, 0.5)
+        report(
+            f"JR 1000 mu x 10k steps traced, {backend} first run vs numpy (in a fresh process)",
+            first, numpy_there, 0.5,
+        )  # fmt: skip
         report(
             f"JR 1000 mu x 10k steps traced, {backend} repeated run vs numpy", warm, baseline, 0.15
         )

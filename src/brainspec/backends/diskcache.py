@@ -2,9 +2,8 @@
 
 The root is :func:`brainspec.cache.cache_dir`'s (``$BRAINSPEC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/brainspec``, else ``~/.cache/brainspec``); each backend has a folder of its
-own in it (``numba/``, ``llvm/``). Files
-are written once and atomically (a temporary file renamed), so processes sharing a cache (Dask
-workers) never read half a file.
+own in it (``numba/``, ``llvm/``). Files are written once and atomically (a temporary file
+renamed), so processes sharing a cache (Dask workers) never read half a file.
 
 What is read back is checked before it is used: machine code is *sealed* (:func:`seal`: a magic
 line, its length and its SHA-256 in front of it), and a file whose seal does not match (truncated
@@ -14,8 +13,9 @@ by a full disk, damaged, written by something else) is deleted with a warning an
 Examples
 --------
 >>> import os, tempfile
+>>> from brainspec.cache import cache_dir
 >>> os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp()
->>> path = backend_dir("llvm") / "demo.o"
+>>> path = cache_dir("llvm") / "demo.o"
 >>> write_sealed(path, b"object code")
 >>> read_sealed(path)
 b'object code'
@@ -38,12 +38,9 @@ import tempfile
 import warnings
 from pathlib import Path
 
-from brainspec.cache import cache_dir
-
 __all__ = [
     "MAGIC",
     "DamagedCacheFile",
-    "backend_dir",
     "read_sealed",
     "seal",
     "unseal",
@@ -59,11 +56,6 @@ _LENGTH = 8
 
 class DamagedCacheFile(ValueError):
     """A cache file whose seal does not match its contents."""
-
-
-def backend_dir(backend: str) -> Path:
-    """The cache folder of ``backend`` (:func:`brainspec.cache.cache_dir`; not created here)."""
-    return cache_dir(backend)
 
 
 def write_once(path: Path, data: str | bytes) -> None:

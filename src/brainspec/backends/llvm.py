@@ -48,9 +48,10 @@ import numpy as np
 from llvmlite import binding as llvm
 
 from brainspec.backends import members as members_
-from brainspec.backends.diskcache import MAGIC, backend_dir, read_sealed, write_sealed
+from brainspec.backends.diskcache import MAGIC, read_sealed, write_sealed
 from brainspec.backends.llvm_source import LIBM, render_module
 from brainspec.backends.loops import BLOCK, ENTRY_POINTS, STATISTICS, Driver, driver
+from brainspec.cache import cache_dir
 from brainspec.errors import SpecError
 from brainspec.lower.kernel import KernelSpec
 from brainspec.lower.plan import RunPlan
@@ -112,7 +113,7 @@ def _object_path(module_text: str, machine) -> Path:
                  llvm.get_host_cpu_features().flatten(), sorted(_PIPELINE.items()),
                  MAGIC):  # fmt: skip
         digest.update(str(part).encode())
-    return backend_dir("llvm") / f"{digest.hexdigest()[:32]}.o"
+    return cache_dir("llvm") / f"{digest.hexdigest()[:32]}.o"
 
 
 #: the optimisation pipeline's settings (part of the disk cache's key)

@@ -321,15 +321,22 @@ def simulate_network(plan: RunPlan, functions: dict) -> np.ndarray:
         np.ascontiguousarray(net.stimulus_weights, dtype=f64).reshape(-1, net.n_nodes),
     )
     P, C = _padded(plan.params, members), _padded(plan.inputs, members)
-    integrate = functions["integrate_network_block"]
+    return _record_network(plan, functions["integrate_network_block"], X, P, C, H, edges,
+                           lambda W: _padded(W, members))  # fmt: skip
+
+
+def _record_network(plan: RunPlan, integrate, X, P, C, H, edges, layout) -> np.ndarray:
+    """The trace of a network driver ``integrate`` run over the plan's time chunks (it writes
+    step ``n`` to ``out[n - start - skip]``); ``layout`` gives a chunk's noise increments
+    ``(count, n_noisy, n_nodes, n_batch)`` the members and memory layout the driver reads."""
     recorder = Recorder(plan)
     rng = plan.rng() if plan.sigma is not None else None
-    W = np.zeros((0, 0, net.n_nodes, members))
+    W = layout(np.zeros((0, 0, plan.network.n_nodes, plan.batch_shape[1])))
     dt = float(plan.dt)
     for start, count in time_chunks(plan):
         skip, out = recorder.rows(start, count)
         if rng is not None:
-            W = _padded(noise_increments(rng, count, plan.sigma, dt), members)
+            W = layout(noise_increments(rng, count, plan.sigma, dt))
         integrate(X, P, C, W, H, dt, int(start), int(count), int(start + skip), out, *edges)
         recorder.done(start, skip, out)
     return recorder.trace
@@ -361,15 +368,5 @@ def _network_members(plan: RunPlan, integrate_network) -> np.ndarray:
         np.ascontiguousarray(SP, dtype=f64),
         SW,
     )
-    recorder = Recorder(plan)
-    rng = plan.rng() if plan.sigma is not None else None
-    W = np.zeros((0, 0, net.n_nodes, batch))
-    dt = float(plan.dt)
-    for start, count in time_chunks(plan):
-        skip, out = recorder.rows(start, count)
-        if rng is not None:
-            W = np.ascontiguousarray(noise_increments(rng, count, plan.sigma, dt), dtype=f64)
-        # the driver writes step n to out[n - start - skip]
-        integrate_network(X, P, C, W, H, dt, int(start), int(count), int(start + skip), out, *edges)
-        recorder.done(start, skip, out)
-    return recorder.trace
+    return _record_network(plan, integrate_network, X, P, C, H, edges,
+                           lambda W: np.ascontiguousarray(W, dtype=f64))  # fmt: skip

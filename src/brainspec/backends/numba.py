@@ -56,8 +56,9 @@ from llvmlite import ir
 from numba.core import types
 from numba.extending import intrinsic
 
+from brainspec import cache as caches
 from brainspec.backends import members as members_
-from brainspec.backends.diskcache import backend_dir, write_once
+from brainspec.backends.diskcache import write_once
 from brainspec.backends.loops import BLOCK, ENTRY_POINTS, STATISTICS
 from brainspec.backends.numba_cache import check_module, checked_jit
 from brainspec.backends.numba_source import render_source
@@ -248,7 +249,7 @@ def run_blocks(kernel, members: int, *args) -> None:
 def cache_dir() -> Path:
     """Where generated modules are written: ``<root>/numba`` (see
     :mod:`brainspec.backends.diskcache`)."""
-    return backend_dir("numba")
+    return caches.cache_dir("numba")
 
 
 def _load(text: str) -> dict:
