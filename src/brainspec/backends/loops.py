@@ -208,6 +208,18 @@ def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
 
         return [f"for _q in range({count}):", *_indent(line(at, "_q"), 1)] if count else []
 
+    def copies(count: int, first: int, line) -> list[str]:
+        """``line(z, q)``, a copy between row ``q`` of an array and ``z``, its row in the
+        block, for the ``count`` rows from ``first`` and the block's ``_nj`` members: rows
+        outer, members inner, so each row's members are one contiguous copy (LLVM makes it a
+        ``memcpy``). Members outer would vectorise over a count known only at run time, with
+        checks and remainder loops that triple the time LLVM takes to compile the driver."""
+        if one:
+            return rows(count, first, lambda at, q: line(at(0), q))
+        z_row = f"Z[({first} + _q) * {lanes} + _j]" if first else f"Z[_q * {lanes} + _j]"
+        loop = ["for _j in range(_nj):", *_indent(line(z_row, "_q"), 1)]
+        return [f"for _q in range({count}):", *_indent(loop, 1)] if count else []
+
     source = kernel_source(kernel)
     arguments = [z(r) for r in range(w0)] + ["_t", "dt"] + [z(w0 + q) for q in range(n_w)]
     step = _written_out(source, "step", arguments, [f"_r{q}" for q in range(n)], "_s",
@@ -216,15 +228,15 @@ def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
     load = [f"_m = {'_m0' if one else '_m0 + min(_j, _nj - 1)'}"]
     for array, first, count in (("X", 0, n), ("P", n, n_p), ("C", n + n_p, n_c)):
         load += rows(count, first, lambda at, q, a=array: [f"{at(0)} = {a}[{q}, _m]"])
-    store = rows(n, 0, lambda at, q: [f"X[{q}, {member}] = {at(0)}"])
+    store = copies(n, 0, lambda z, q: [f"X[{q}, {member}] = {z}"])
     if stats:
         for i in range(4):
             load += rows(n, a0 + i * n, lambda at, q, i=i: [f"{at(0)} = S[{i}, {q}, _m]"])
-            store += rows(n, a0 + i * n, lambda at, q, i=i: [f"S[{i}, {q}, {member}] = {at(0)}"])
+            store += copies(n, a0 + i * n, lambda z, q, i=i: [f"S[{i}, {q}, {member}] = {z}"])
         load += [f"{z(f0)} = float(F[_m]) if F[_m] >= 0 else inf  # inf: finite so far",
                  f"{z(f0 + 1)} = float(G[_m])"]  # fmt: skip
-        store += [f"F[{member}] = int({z(f0)}) if {z(f0)} < inf else -1",
-                  f"G[{member}] = int({z(f0 + 1)})"]  # fmt: skip
+        store += lanes_of("_nj", [f"F[{member}] = int({z(f0)}) if {z(f0)} < inf else -1",
+                                  f"G[{member}] = int({z(f0 + 1)})"])  # fmt: skip
 
         def update(at, q: str) -> list[str]:
             """Welford's step, min, max and the first non-finite step of state ``q``."""
@@ -245,9 +257,9 @@ def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
         record = ["_w = 1.0 / (_k + 1)  # the weight of step _k in the running mean"]
         record += lanes_of(str(lanes), rows(n, 0, update))
     else:
-        record = lanes_of("_nj", rows(n, 0, lambda at, q: [f"out[_k, {q}, {member}] = {at(0)}"]))
+        record = copies(n, 0, lambda z, q: [f"out[_k, {q}, {member}] = {z}"])
 
-    noise = rows(n_w, w0, lambda at, q: [f"{at(0)} = W[_i, {q}, {member}]"])
+    noise = copies(n_w, w0, lambda z, q: [f"{z} = W[_i, {q}, {member}]"])
     body = [
         *([f"Z = zeros({n_rows * lanes})"] if not one else []),
         "for _b in range(b0, b1):",
@@ -258,11 +270,11 @@ def _members(kernel: KernelSpec, name: str, lanes: int, kept) -> Driver:
         "        _n = start + _i",
         "        _t = _n * dt",
         "        _k = _n - n_transient",
-        *_indent(lanes_of("_nj", noise) if noise else [], 2),
+        *_indent(noise, 2),
         *_indent(lanes_of(str(lanes), [*step, *(f"{z(q)} = float(_r{q})" for q in range(n))]), 2),
         "        if _k >= 0:",
         *_indent(record, 3),
-        *_indent(lanes_of("_nj", store), 1),
+        *_indent(store, 1),
     ]
     result = Array("S", "f64", (4, n, "M")) if stats else Array("out", "f64", ("count", n, "M"))
     flags = (Array("F", "i64", ("M",)), Array("G", "i64", ("M",))) if stats else ()
