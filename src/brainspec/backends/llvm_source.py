@@ -9,7 +9,7 @@ computed from them alone) or an ``i1`` (comparisons), which is why this backend 
 tens of milliseconds where numba takes about a second.
 
 A driver becomes ``void <name>(<array pointers>, <scalars>, <sizes>)``: the arguments as
-:class:`~brainspec.backends.loops.Driver` lists them, then its sizes (``i64``). Arrays are
+:class:`~brainspec.backends.driver_spec.Driver` lists them, then its sizes (``i64``). Arrays are
 C-contiguous, indexed by their declared shapes; a name assigned once is an SSA value, one
 assigned again a stack slot (promoted to registers by LLVM); ``for ... in range`` is a loop
 with a counter, ``zeros``/``empty`` a local array on the stack.
@@ -98,7 +98,7 @@ def _assigned_again(tree: ast.AST) -> set[str]:
 
 
 class _Translator(_Expressions):
-    """Emits one :class:`~brainspec.backends.loops.Driver` as an LLVM function."""
+    """Emits one :class:`~brainspec.backends.driver_spec.Driver` as an LLVM function."""
 
     def __init__(self, module: ir.Module, spec: Driver, functions: dict):
         arrays, scalars = spec.arrays, spec.scalars

@@ -22,7 +22,7 @@ A compiled backend provides, per kernel, drivers with one calling convention:
   is computed from the history once per step and held over its stages;
 - ``integrate_network_block(...)``, the same arguments for members that share their delays:
   ``X``, ``P``, ``C``, ``W``, ``CP`` and ``SP`` padded to whole blocks of
-  :data:`~brainspec.backends.loops.NETWORK_BLOCK` members, ``H`` (n_blocks, N, horizon,
+  :data:`~brainspec.backends.network_loops.NETWORK_BLOCK` members, ``H`` (n_blocks, N, horizon,
   n_history, NETWORK_BLOCK), ``delays`` and ``fractions`` (n_edges,); ``out`` unpadded.
 
 This module runs a :class:`~brainspec.lower.plan.RunPlan` through them chunk by chunk
@@ -120,7 +120,7 @@ def run_blocks(kernel, members: int, *args, block: int, threads: int) -> None:
 def entry_point(name: str, driver, threads=worker_threads):
     """The entry point ``name`` (a key of :data:`~brainspec.backends.loops.ENTRY_POINTS`, with
     the calling convention of the module docstring) over the compiled ``driver`` it runs
-    (called as :class:`~brainspec.backends.loops.Driver` describes it, members ``b0 .. b1 - 1``
+    (called as :class:`~brainspec.backends.driver_spec.Driver` describes it, members ``b0 .. b1 - 1``
     last), on at most ``threads()`` threads (asked at each call)."""
     if name not in ENTRY_POINTS:
         raise KeyError(f"{name!r}; the entry points are {list(ENTRY_POINTS)}")
