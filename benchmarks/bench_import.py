@@ -12,7 +12,10 @@
    brainspec's own share of the render and the first run. Wherever dask is installed,
    pint.compat imports dask.base, and xarray imports dask.array (and with it scipy.sparse and
    scipy.fft) on its first DataArray; brainspec itself imports neither, and does not hide dask
-   from them (that would change those libraries for the user's whole process).
+   from them (that would change those libraries for the user's whole process). The render
+   imports no pint (common units are printed without it); the first run is the notebook's
+   first use of xarray (its import, which the bare baseline counts, and its first array) and
+   of the units' conversion factors, which need pint.
 """
 
 import os

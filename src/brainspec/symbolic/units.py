@@ -29,6 +29,7 @@ from sympy.core.function import AppliedUndef
 from sympy.logic.boolalg import Boolean, BooleanAtom
 
 from brainspec.errors import UnitError, did_you_mean
+from brainspec.symbolic.unit_symbols import common_unit_latex
 
 if TYPE_CHECKING:
     import pint
@@ -162,7 +163,18 @@ def unit_latex(text: str | None) -> str:
     \frac{\mu\mathrm{F}}{\mathrm{cm}^{2}}
     >>> unit_latex("dimensionless"), unit_latex(None)
     ('1', '')
+
+    The common forms (``mV_per_ms``, ``uF``, ``1/ms**2``: see
+    :mod:`~brainspec.symbolic.unit_symbols`) are printed without pint, so that a report or a
+    plot label does not import it.
     """
+    if text is not None and (latex := common_unit_latex(str(text).strip())) is not None:
+        return latex
+    return _pint_latex(text)
+
+
+def _pint_latex(text: str | None) -> str:
+    """:func:`unit_latex` by pint, for every unit pint reads."""
     unit = parse_unit(text)
     if unit is None:
         return ""
