@@ -14,8 +14,8 @@
    scipy.fft) on its first DataArray; brainspec itself imports neither, and does not hide dask
    from them (that would change those libraries for the user's whole process). The render
    imports no pint (common units are printed without it); the first run is the notebook's
-   first use of xarray (its import, which the bare baseline counts, and its first array) and
-   of the units' conversion factors, which need pint.
+   first use of xarray (its import, which the bare baseline counts, and its first array); pint
+   is loaded by then, for the cell before it that checks the units.
 """
 
 import os
