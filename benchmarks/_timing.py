@@ -43,6 +43,17 @@ def best_of(fn, repeat: int = 3) -> float:
     return best
 
 
+def best_of_pair(ours, baseline, repeat: int = 3) -> tuple[float, float]:
+    """Best wall times (s) of ``ours()`` and ``baseline()``, run by turns, so that both see the
+    same state of the machine (a shared machine's memory bandwidth drifts by tens of percent
+    over a minute)."""
+    best_ours = best_baseline = float("inf")
+    for _ in range(repeat):
+        best_baseline = min(best_baseline, best_of(baseline, repeat=1))
+        best_ours = min(best_ours, best_of(ours, repeat=1))
+    return best_ours, best_baseline
+
+
 def report(name: str, ours: float, baseline: float, limit: float | None = None) -> None:
     """Print one line: both times, the ratio, and the target when there is one."""
     ratio = ours / baseline

@@ -8,8 +8,8 @@ numpy time, i.e. within about twice the time it takes to write the trace to memo
 run is timed in a fresh process (:func:`_timing.first_run`: after the imports, with empty
 kernel caches, compile included), so that none pays another backend's set-up, against the
 numpy baseline timed in that process before it (after its own warm-up run, which also spares
-both the process's first write of 480 MB, about 0.1 s more than later ones). Also
-printed: the time of writing the trace once (``np.empty`` filled row by row), the floor of any
+both the process's first write of 480 MB, about 0.1 s more than later ones); a repeated run
+by turns with numpy's (:func:`_timing.best_of_pair`). Also printed: the time of writing the trace once (``np.empty`` filled row by row), the floor of any
 run that keeps it.
 """
 
@@ -19,7 +19,7 @@ import os
 import tempfile
 
 import numpy as np
-from _timing import best_of, cold_caches, first_run, report
+from _timing import best_of_pair, cold_caches, first_run, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
@@ -68,8 +68,7 @@ if __name__ == "__main__":
 
     xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
     expected = numpy_traced_sweep()
-    baseline = best_of(numpy_traced_sweep, repeat=2)
-    floor = best_of(write_once, repeat=2)
+    floor, baseline = best_of_pair(write_once, numpy_traced_sweep, repeat=2)
     print(f"writing the 480 MB trace once: {floor * 1e3:.1f} ms ({floor / baseline:.2f} of numpy)")
     for backend in ("auto", "llvm", "numba"):
         # each first run in a fresh process, so that none pays another's one-off set-up
@@ -82,7 +81,7 @@ if __name__ == "__main__":
         got = data.transpose("time", "variable", "mu").values
         np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-9)
         del data, got
-        warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=3)
+        warm, baseline = best_of_pair(lambda exp=exp, b=backend: exp.run(b), numpy_traced_sweep)
         report(
             f"JR 1000 mu x 10k steps traced, {backend} first run vs numpy (in a fresh process)",
             first, numpy_there, 0.5,
