@@ -66,7 +66,7 @@ def _check_run_units(dynamics, units):
 
 @_provides("SimulationExperiment.time_unit")
 def _time_unit(experiment):
-    from brainspec.symbolic.scale import run_time
+    from brainspec.symbolic.run_time import run_time
 
     return run_time(experiment).unit
 

@@ -10,7 +10,8 @@ import pytest
 
 from brainspec import Dynamics, SimulationExperiment, UnitError
 from brainspec.schema import Network
-from brainspec.symbolic.scale import model_time_unit, run_time, scaled_model
+from brainspec.symbolic.run_time import run_time
+from brainspec.symbolic.scale import model_time_unit, scaled_model
 
 
 def _leak(tau: float, unit: str, **extra) -> Dynamics:

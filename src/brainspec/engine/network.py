@@ -20,7 +20,7 @@ from brainspec.budget import check_memory, dimensions
 from brainspec.errors import SpecError, UnitError
 from brainspec.lower.plan import NetworkArrays
 from brainspec.network.connectome import edges
-from brainspec.symbolic.scale import run_time
+from brainspec.symbolic.run_time import run_time
 from brainspec.symbolic.units import conversion_factor, parse_unit
 
 __all__ = ["delay_factor", "history_numbers", "network_arrays"]

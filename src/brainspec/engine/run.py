@@ -41,7 +41,7 @@ from brainspec.lower.network import lower_coupling, lower_stimuli
 from brainspec.lower.plan import RandomStart, RunPlan, check_trace
 from brainspec.lower.program import Program, program_of
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
-from brainspec.symbolic.scale import run_time
+from brainspec.symbolic.run_time import run_time
 
 __all__ = [
     "check_finite",

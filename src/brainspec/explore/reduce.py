@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from brainspec.budget import array_bytes, check_memory, dimensions
-from brainspec.symbolic.scale import RunTime
+from brainspec.symbolic.run_time import RunTime
 
 __all__ = [
     "ChunkSink",

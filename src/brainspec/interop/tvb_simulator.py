@@ -55,7 +55,7 @@ from brainspec.interop.tvb_network import (
     network_from_tvb,
     network_to_tvb,
 )
-from brainspec.symbolic.scale import run_time
+from brainspec.symbolic.run_time import run_time
 
 __all__ = ["experiment_from_tvb", "experiment_to_tvb"]
 

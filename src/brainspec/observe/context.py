@@ -29,7 +29,7 @@ import xarray as xr
 
 from brainspec.errors import SpecError, did_you_mean
 from brainspec.symbolic.modes import element
-from brainspec.symbolic.scale import RunTime, run_time
+from brainspec.symbolic.run_time import RunTime, run_time
 
 __all__ = ["ObservationContext", "Streamed", "computed_once"]
 

@@ -150,7 +150,7 @@ def _empirical_fcd(experiment, where, target, observation, kind, empirical) -> n
     target's FCD observation has them), for loss ``"ks"``."""
     from brainspec.observe.derived import parameters
     from brainspec.observe.fcd import fcd, fcd_values
-    from brainspec.symbolic.scale import run_time
+    from brainspec.symbolic.run_time import run_time
 
     if kind != "fcd" or target.loss != "ks":
         raise SpecError(

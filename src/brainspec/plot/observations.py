@@ -21,7 +21,7 @@ import numpy as np
 
 from brainspec.errors import SpecError
 from brainspec.observe.fcd import fcd_histogram
-from brainspec.symbolic.scale import RunTime
+from brainspec.symbolic.run_time import RunTime
 
 __all__ = [
     "hemisphere_order",

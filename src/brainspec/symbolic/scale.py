@@ -44,7 +44,7 @@ from brainspec.errors import SpecError, UnitError
 from brainspec.schema.base import data_of
 from brainspec.symbolic.model import TIME, ParsedDynamics, parse_dynamics, parse_scalar
 from brainspec.symbolic.modes import element
-from brainspec.symbolic.units import conversion_factor, parse_unit, registry, unit_of, unit_text
+from brainspec.symbolic.units import conversion_factor, parse_unit, unit_of, unit_text
 
 if TYPE_CHECKING:
     import pint
@@ -53,12 +53,10 @@ if TYPE_CHECKING:
 
 __all__ = [
     "TIME_UNITS",
-    "RunTime",
     "ScaledModel",
     "UnitReport",
     "check_run_units",
     "model_time_unit",
-    "run_time",
     "scaled_model",
     "unit_report",
 ]
@@ -469,54 +467,3 @@ def _names(parsed: ParsedDynamics) -> set[str]:
 def _by_base(entries: dict, expanded: dict) -> dict:
     """The schema entry of each expanded name (``e_i[0]`` -> the entry of ``e_i``)."""
     return {name: entries[element(name)[0]] for name in expanded if element(name)[0] in entries}
-
-
-#: seconds per unit of the common time units (read without pint)
-_SECONDS = {"s": 1.0, "ms": 1e-3}
-
-
-@dataclass(frozen=True)
-class RunTime:
-    """The unit a run's time is in (``unit``: the model's time unit, or the experiment's
-    ``time_scale`` for a model without units, ms by default) and ``factor``, what the
-    experiment's durations and step (given in ``time_scale``) are multiplied by to be in it."""
-
-    unit: str
-    factor: float = 1.0
-
-    def in_seconds(self) -> float:
-        """How many seconds one unit of the run's time is.
-
-        >>> RunTime("ms").in_seconds(), RunTime("s").in_seconds()
-        (0.001, 1.0)
-        """
-        if self.unit in _SECONDS:
-            return _SECONDS[self.unit]
-        return float(registry().Quantity(1.0, parse_unit(self.unit)).to("s").magnitude)
-
-
-def run_time(experiment) -> RunTime:
-    """The :class:`RunTime` of an experiment.
-
-    Examples
-    --------
-    >>> from brainspec import Dynamics, SimulationExperiment
-    >>> run_time(SimulationExperiment(dynamics=Dynamics.from_db("SpringMass")))
-    RunTime(unit='s', factor=1.0)
-    >>> e = SimulationExperiment(dynamics=Dynamics.from_db("JansenRit"))
-    >>> e.integration.time_scale = "s"
-    >>> run_time(e)  # a duration of 2 (s) is 2000 ms of the model's time
-    RunTime(unit='ms', factor=1000.0)
-    """
-    given = experiment.integration.time_scale
-    model = model_time_unit(experiment.dynamics)
-    if given is not None:
-        unit = parse_unit(given, where="integration.time_scale")
-        if unit.dimensionality != parse_unit("s").dimensionality:
-            raise UnitError(
-                f"integration.time_scale '{given}' is not a unit of time",
-                hint="write e.g. 'ms' or 's'",
-            )
-    if model is None or given is None:
-        return RunTime(model or given or "ms")
-    return RunTime(model, conversion_factor(parse_unit(given), parse_unit(model)))

@@ -104,7 +104,7 @@ def _at(p, value: float) -> np.ndarray:
 
 
 def _settle(experiment, spec, system, p) -> Settled:
-    from brainspec.symbolic.scale import run_time
+    from brainspec.symbolic.run_time import run_time
 
     init = spec.initial_state
     duration = getattr(init, "duration", None)
