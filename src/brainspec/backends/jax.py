@@ -33,8 +33,9 @@ from collections.abc import Callable
 import numpy as np
 
 from brainspec.backends.array_network import ArrayOps, NetworkStep, initial_history
+from brainspec.lower.draws import noise_increments
 from brainspec.lower.kernel import KernelSpec, kernel_source
-from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.plan import Recorder, RunPlan, time_chunks
 
 __all__ = [
     "NAME", "SCAN_WRAPPER", "compile_kernel", "device_memory", "namespace", "render_source",

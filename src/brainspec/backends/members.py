@@ -45,7 +45,8 @@ import threading
 import numpy as np
 
 from brainspec.backends.loops import BLOCK, ENTRY_POINTS, NETWORK_BLOCK, STATISTICS
-from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.draws import noise_increments
+from brainspec.lower.plan import Recorder, RunPlan, time_chunks
 
 __all__ = [
     "STATISTICS",

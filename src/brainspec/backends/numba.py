@@ -18,7 +18,7 @@ Loop layout
 Time chunks and noise
     The run goes chunk by chunk (:func:`~brainspec.lower.plan.time_chunks`); the state is
     carried between chunks in an array and the noise of each chunk is drawn on the host with
-    :func:`~brainspec.lower.plan.noise_increments`, so a seed gives the numpy backend's
+    :func:`~brainspec.lower.draws.noise_increments`, so a seed gives the numpy backend's
     numbers.
 Caching
     Compiled modules are kept in memory by ``kernel.key``. On disk, the module text is written

@@ -17,8 +17,9 @@ import numpy as np
 import sympy
 
 from brainspec.backends.array_network import ArrayOps, NetworkStep, initial_history
+from brainspec.lower.draws import noise_increments
 from brainspec.lower.kernel import KernelPrinter, kernel_source
-from brainspec.lower.plan import Recorder, RunPlan, noise_increments, time_chunks
+from brainspec.lower.plan import Recorder, RunPlan, time_chunks
 from brainspec.lower.program import Temporary, structure_key
 
 __all__ = [

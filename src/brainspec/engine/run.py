@@ -36,9 +36,10 @@ import numpy as np
 from brainspec.engine.network import network_arrays
 from brainspec.engine.noise import noise_parameters, noise_seed, swept_noise
 from brainspec.errors import SimulationError, SpecError, did_you_mean
+from brainspec.lower.draws import RandomStart
 from brainspec.lower.kernel import KernelSpec
 from brainspec.lower.network import lower_coupling, lower_stimuli
-from brainspec.lower.plan import RandomStart, RunPlan, check_trace
+from brainspec.lower.plan import RunPlan, check_trace
 from brainspec.lower.program import Program, program_of
 from brainspec.symbolic.modes import element, parameter_shape, parameter_value, state_entry
 from brainspec.symbolic.run_time import run_time
@@ -210,7 +211,7 @@ def make_plan(
 
 
 def random_start(dynamics, states, clamp, plan: RunPlan) -> RandomStart:
-    """The :class:`~brainspec.lower.plan.RandomStart` of ``initial_conditions: random``: each
+    """The :class:`~brainspec.lower.draws.RandomStart` of ``initial_conditions: random``: each
     state uniform in its ``domain`` (a SpecError naming a state without one)."""
     lo, hi = np.empty(len(states)), np.empty(len(states))
     for i, s in enumerate(states):

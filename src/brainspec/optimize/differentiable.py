@@ -132,7 +132,7 @@ class Forward:
     # -- what is fixed ----------------------------------------------------------------------
     def _plan(self, experiment, name, seed) -> None:
         from brainspec.engine.run import make_plan, sweepable_parameters
-        from brainspec.lower.plan import noise_increments
+        from brainspec.lower.draws import noise_increments
 
         opt = self.optimization
         d = experiment.dynamics

@@ -55,7 +55,7 @@ class Noise(QuietDefaults):
     increment ``g * dt * sqrt(1/ntau) * eta`` in place of ``g * sqrt(dt) * z``. That is not the
     textbook Ornstein-Uhlenbeck forcing with the same white-noise limit: its variance is
     ``g**2/ntau``, twice the OU forcing's ``g**2/(2 ntau)`` (see
-    :class:`brainspec.lower.plan.ColouredNoise`). ``ntau = 0`` (default) is white noise.
+    :class:`brainspec.lower.draws.ColouredNoise`). ``ntau = 0`` (default) is white noise.
 
     Multiplicative noise (``expression``) is read in the calculus of the integration method,
     :attr:`Integration.calculus`: stochastic Heun converges to the Stratonovich solution,
