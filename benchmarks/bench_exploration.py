@@ -3,7 +3,8 @@
 Baseline, in this process: a vectorised numpy Heun of the same arithmetic (all members at once,
 a Python loop over steps). Targets (issue 4): brainspec's first run (compile included; timed in
 a fresh process against numpy's time there, :func:`_timing.first_run`) at most 1/2 and a
-repeated run at most 1/7 of the numpy time. Also: members x steps per second for the spring
+repeated run (by turns with numpy's, :func:`_timing.best_of_pair`) at most 1/7 of the numpy
+time. Also: members x steps per second for the spring
 with 10^5 members, against a hand-written numba loop.
 """
 
@@ -13,7 +14,7 @@ import os
 import tempfile
 
 import numpy as np
-from _timing import best_of, cold_caches, first_run, report
+from _timing import best_of, best_of_pair, cold_caches, first_run, report
 
 os.environ["BRAINSPEC_CACHE_DIR"] = tempfile.mkdtemp(prefix="brainspec-bench-")
 
@@ -104,7 +105,6 @@ if __name__ == "__main__":
     import brainspec.backends.numba  # noqa: F401 - imports are not part of a run
 
     xarray.DataArray(np.zeros(1))  # xarray probes for dask etc. on its first array: its import
-    baseline = best_of(numpy_sweep, repeat=1)
     expected = numpy_sweep()
     for backend in ("auto", "llvm", "numba", "jax"):
         # each first run in a fresh process, so that none pays another's one-off set-up
@@ -113,7 +113,7 @@ if __name__ == "__main__":
         exp = jr_sweep()
         got = exp.run(backend).explorations["mu"].data.sel(reduction="ptp").values
         np.testing.assert_allclose(got, expected.T, rtol=1e-6, atol=1e-9)
-        warm = best_of(lambda exp=exp, b=backend: exp.run(b), repeat=2)
+        warm, baseline = best_of_pair(lambda exp=exp, b=backend: exp.run(b), numpy_sweep, 2)
         report(
             f"JR 1000 mu x 10k steps, {backend} first run vs numpy (in a fresh process)",
             first, numpy_there, 0.5,

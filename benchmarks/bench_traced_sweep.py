@@ -9,8 +9,8 @@ run is timed in a fresh process (:func:`_timing.first_run`: after the imports, w
 kernel caches, compile included), so that none pays another backend's set-up, against the
 numpy baseline timed in that process before it (after its own warm-up run, which also spares
 both the process's first write of 480 MB, about 0.1 s more than later ones); a repeated run
-by turns with numpy's (:func:`_timing.best_of_pair`). Also printed: the time of writing the trace once (``np.empty`` filled row by row), the floor of any
-run that keeps it.
+by turns with numpy's (:func:`_timing.best_of_pair`). Also printed: the time of writing the
+trace once (``np.empty`` filled row by row), the floor of any run that keeps it.
 """
 
 from __future__ import annotations

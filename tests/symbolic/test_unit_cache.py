@@ -3,6 +3,8 @@ cache falls back to the registry built without it."""
 
 from __future__ import annotations
 
+import json
+import os
 import subprocess
 import sys
 
@@ -23,14 +25,10 @@ print(json.dumps({"cached": bool(list(cache_dir("pint").glob("*"))), "units": ou
 def _run(env):
     done = subprocess.run([sys.executable, "-c", CHECK], env=env, capture_output=True, text=True,
                           check=True)  # fmt: skip
-    import json
-
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def test_the_cached_registry_gives_the_same_units(tmp_path, monkeypatch):
-    import os
-
+def test_the_cached_registry_gives_the_same_units(tmp_path):
     env = {**os.environ, "BRAINSPEC_CACHE_DIR": str(tmp_path)}
     first = _run(env)  # builds the registry and writes the cache
     assert first["cached"] and list((tmp_path / "pint").glob("*.pickle"))

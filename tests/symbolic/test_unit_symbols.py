@@ -66,7 +66,8 @@ spring = Dynamics(name="SpringMass",
                      "v": {"unit": "m_per_s", "equation": {"rhs": "-(k/m) * x"}}},
     parameters={"k": {"unit": "N_per_m", "value": 0.0001}, "m": {"unit": "kg", "value": 1.0}})
 text = spring.render("markdown")
-print(json.dumps({"pint": "pint" in sys.modules, "units": "\\frac{\\mathrm{N}}{\\mathrm{m}}" in text}))
+fraction = "\\frac{\\mathrm{N}}{\\mathrm{m}}"
+print(json.dumps({"pint": "pint" in sys.modules, "units": fraction in text}))
 """
 
 

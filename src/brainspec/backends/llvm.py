@@ -11,8 +11,8 @@ and stimuli. ``auto`` picks it (see :mod:`brainspec.backends.registry`).
   pool (:func:`~brainspec.backends.members.run_blocks`, ``$BRAINSPEC_NUM_THREADS`` threads,
   default every CPU the process may use); fewer than :data:`SERIAL_BELOW` members run one at a
   time. A network runs every node at every step, members that share their delays in blocks
-  of :data:`~brainspec.backends.network_loops.NETWORK_BLOCK` (members innermost, vectorised; the
-  blocks on the pool), otherwise member by member (members on the pool). The
+  of :data:`~brainspec.backends.network_loops.NETWORK_BLOCK` (members innermost, vectorised;
+  the blocks on the pool), otherwise member by member (members on the pool). The
   host loop, noise and recording are :mod:`brainspec.backends.members`', shared with numba, so a seed gives the numpy backend's numbers.
 - Compiled drivers are kept in memory by ``kernel.key`` and the statistics kept, and their
   machine code on disk (``<root>/llvm/<hash>.o``, see :mod:`brainspec.backends.diskcache`),

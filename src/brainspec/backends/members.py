@@ -121,8 +121,8 @@ def run_blocks(kernel, members: int, *args, block: int, threads: int) -> None:
 def entry_point(name: str, driver, threads=worker_threads):
     """The entry point ``name`` (a key of :data:`~brainspec.backends.loops.ENTRY_POINTS`, with
     the calling convention of the module docstring) over the compiled ``driver`` it runs
-    (called as :class:`~brainspec.backends.driver_spec.Driver` describes it, members ``b0 .. b1 - 1``
-    last), on at most ``threads()`` threads (asked at each call)."""
+    (called as :class:`~brainspec.backends.driver_spec.Driver` describes it, members
+    ``b0 .. b1 - 1`` last), on at most ``threads()`` threads (asked at each call)."""
     if name not in ENTRY_POINTS:
         raise KeyError(f"{name!r}; the entry points are {list(ENTRY_POINTS)}")
     if name in ("integrate_network", "integrate_network_block"):

@@ -256,8 +256,8 @@ def _chunk_size(
     writes its kept traces into the result's buffer), its whole trace where that is held
     (``dominant_frequency``, adaptive solvers, raw observations) and, in a network with delays,
     its delay history and delays. A coupled network's chunk holds whole blocks of members for
-    the local threads (:data:`~brainspec.backends.network_loops.NETWORK_BLOCK` each), and no more
-    than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves;
+    the local threads (:data:`~brainspec.backends.network_loops.NETWORK_BLOCK` each), and no
+    more than a few seconds' work (:data:`NETWORK_CHUNK_READS`), so that the progress bar moves;
     so does any other sweep's (blocks of :data:`~brainspec.backends.loops.BLOCK` members,
     :data:`CHUNK_UPDATES`). On jax (``backend``: a name or a backend object) a chunk is one
     traced call, its members side by side on the device, and each new chunk size compiles

@@ -28,10 +28,11 @@ class RandomStart:
     clamps). With a delayed network (``horizon > 1``) every row of the history is an
     independent draw as well; ``history_states`` are the states the history holds.
 
-    The generators follow the noise's policy (:meth:`~brainspec.lower.plan.RunPlan.rng`), on streams of their own
-    (``SeedSequence(seed, spawn_key=(INITIAL_KEY, ...))``): a single run one stream; an
-    exploration's members each their own (``independent``) or, with ``common_noise``, the single
-    run's draws (a replicate ``r > 0`` its own). A member's draws do not depend on chunking.
+    The generators follow the noise's policy (:meth:`~brainspec.lower.plan.RunPlan.rng`), on
+    streams of their own (``SeedSequence(seed, spawn_key=(INITIAL_KEY, ...))``): a single run
+    one stream; an exploration's members each their own (``independent``) or, with
+    ``common_noise``, the single run's draws (a replicate ``r > 0`` its own). A member's draws
+    do not depend on chunking.
 
     Examples
     --------

@@ -1,8 +1,8 @@
 """The clock of a run: the unit its time is in, and what the experiment's durations are
 multiplied by to be in it.
 
-The model's equations run in the model's time unit (:func:`~brainspec.symbolic.scale.model_time_unit`,
-e.g. ms for Jansen-Rit); the experiment gives its durations and step in
+The model's equations run in the model's time unit
+(:func:`~brainspec.symbolic.scale.model_time_unit`, e.g. ms for Jansen-Rit); the experiment gives its durations and step in
 ``integration.time_scale`` (the model's unit when not given). A model without units runs in
 the time scale given, ms by default.
 
